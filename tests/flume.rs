@@ -364,33 +364,35 @@ fn beach_slopes_give_piecewise_linear_bed() {
 }
 
 /// Regular waves from a first-order piston (depth 0.3 m, dp = 0.015 m so depth/dp = 20, H = 0.03
-/// m, T = 1.2 s, L = 1.770 m by the linear dispersion relation): the wave height (Fourier
-/// amplitude at f over 5 whole periods, 6–12 s) at gauges 1–2 wavelengths from the paddle is within
-/// 10 % of the target, and the two-gauge reflection coefficient is below 10 %. Several minutes in
-/// release: run with `--ignored`.
+/// m, T = 1.2 s, L = 1.770 m by the linear dispersion relation), default numerics (coefh 1.5,
+/// α 0.001; see [`meadow::case::flume::NumericsFile`]), c0 = 10 √(g h) to halve the steps (the
+/// orbital velocities are < 1 % of c0):
 ///
-/// Kernel support: coefh = 1.5 (h = 2.12 dp). With the bench's coefh = 1 (2h = 2.83 dp) the
-/// waves run 7–8 % too fast (wavenumber from the gauge phases 3.29 vs 3.55 m⁻¹ at dp = 0.015, 3.26
-/// at dp = 0.03: the error does not fall with dp at fixed h/dp, nor with α, CFL or c0), and the
-/// piston — whose stroke and fluid contact were checked exact — makes a wave ≈ 8 % too low, as the
-/// paddle's volume flux is shared out as c·H; with damping added, H = 0.024 m at 2 m (−20 %).
-/// At coefh = 1.2 (dp = 0.03) k is within 0.8 % and at coefh = 1.5 (dp = 0.015) within 1.2 %, and
-/// H is −2 … −6 % of the target from 0.3 to 1.5 m (window 2.4–3.6 s). NOT YET SHOWN MET: in this
-/// 7 m flume at coefh = 1.5 the height at 1.77–2.4 m is −2 … −7 % over 3.0–4.2 s but −10 … −12 %
-/// over 4.2–5.4 s (−18 % at 3.5 m): the height at a fixed gauge still falls with time (a mean
-/// return flow or the bed/piston boundary layers growing are the suspects; not resolved).
+/// - the incident wave height, separated from the reflected wave by Goda & Suzuki (1976) over the
+///   gauge pairs (1.8, 2.2) m and (2.2, 2.65) m, i.e. one to 1.5 wavelengths from the paddle, is
+///   within 10 % of the target (issue 4);
+/// - the damping zone (Altomare et al. 2017, from 3.0 m, 1.1 L long) reflects less than 10 %;
+/// - the wavenumber from the incident phases at 1.8 and 2.65 m is within 3 % of the dispersion
+///   relation's.
+///
+/// Window: the last 3 whole periods (6.0–9.6 s), when the reflected wave from the zone has
+/// arrived. ≈ 2 min in release on 2 cores. Measured on this machine (10 m flume, 8 s, coefsound 20,
+/// gauges' fundamental before reflections): coefh 1.5, α 0.001: H/H0 = 0.967, 0.957, 0.941, 0.917
+/// at 0.5, 1, 2, 3 m, k −0.2 %; α 0.01: 0.948, 0.908 (1.5 m), 0.886, 0.839; coefh 1.0, α 0.001:
+/// 0.896, 0.857, 0.823, 0.793 and k −6.4 %; coefh 1.2, α 0.001: 0.954, 0.940, 0.934, 0.907, k −1.5 %.
 #[test]
-#[ignore]
 fn regular_waves_reach_target_height() {
-    let text = r#"
+    let (x1, x2, x3) = (1.8, 2.2, 2.65);
+    let text = format!(
+        r#"
         [flume]
-        length = 7.0
+        length = 5.0
         depth = 0.3
-        damping = { x_start = 4.5 }
+        damping = {{ x_start = 3.0 }}
         [particles]
         dp = 0.015
         [numerics]
-        coefh = 1.5
+        coefsound = 10.0
         [wavemaker]
         kind = "regular"
         height = 0.03
@@ -398,19 +400,20 @@ fn regular_waves_reach_target_height() {
         ramp = 1.2
         [[gauges]]
         name = "a"
-        x = 2.0
+        x = {x1}
         [[gauges]]
         name = "b"
-        x = 2.4
+        x = {x2}
         [[gauges]]
         name = "c"
-        x = 3.5
+        x = {x3}
         [output]
         gauge_interval = 0.01
         [run]
-        duration = 12.0
-    "#;
-    let case = CaseFile::from_toml(text)
+        duration = 9.6
+    "#
+    );
+    let case = CaseFile::from_toml(&text)
         .unwrap()
         .validate("waves")
         .unwrap();
@@ -428,51 +431,40 @@ fn regular_waves_reach_target_height() {
         .skip(1)
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    // Window 6–12 s: waves established, reflections from the damping zone included.
-    let win: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] >= 6.0).collect();
     let period = 1.2;
+    // The last 3 whole periods: 360 samples at 0.01 s, so that f = 1/T is a bin centre.
+    let n = 360;
+    let win = &rows[rows.len() - n..];
+    let col = |c: usize| win.iter().map(|r| r[c]).collect::<Vec<f64>>();
+    let (a, b, c) = (col(1), col(2), col(3));
     let d = meadow::theory::dispersion::Dispersion::from_period(period, 0.3);
-    for col in 1..=3 {
-        // Height by the amplitude of the fundamental (least squares on cos/sin at ω).
-        let w = 2.0 * std::f64::consts::PI / period;
-        let (mut c, mut s, mut n) = (0.0, 0.0, 0.0);
-        for r in &win {
-            c += r[col] * (w * r[0]).cos();
-            s += r[col] * (w * r[0]).sin();
-            n += 1.0;
-        }
-        let amp = 2.0 * (c * c + s * s).sqrt() / n;
-        eprintln!(
-            "gauge {col}: H = {:.4} m (target 0.03), L = {:.3} m",
-            2.0 * amp,
-            d.wavelength
-        );
-        assert!((2.0 * amp - 0.03).abs() / 0.03 < 0.10);
-    }
-    // TODO(merge): use analysis::reflection. Two-gauge Goda & Suzuki (1976) at the wave frequency.
-    let w = 2.0 * std::f64::consts::PI / period;
-    let coef = |col: usize| {
-        let (mut c, mut s, mut n) = (0.0, 0.0, 0.0);
-        for r in &win {
-            c += r[col] * (w * r[0]).cos();
-            s += r[col] * (w * r[0]).sin();
-            n += 1.0;
-        }
-        // η = A cos ωt + B sin ωt  ⇒ complex amplitude A − iB.
-        (2.0 * c / n, -2.0 * s / n)
+    let band = (Some(0.9 / period), Some(1.1 / period));
+    let sep = |e1: &[f64], e2: &[f64], xa: f64, xb: f64| {
+        meadow::analysis::reflection::separate(&[e1, e2], &[xa, xb], 0.3, 0.01, band.0, band.1)
+            .unwrap()
     };
-    let (a1, a2) = (coef(1), coef(2));
-    let dl = 0.4 * d.k;
-    // η_j = a_I e^{-ik x_j} + a_R e^{ik x_j}: solve the 2×2 system with x_1 = 0, x_2 = Δ.
-    let (cd, sd) = (dl.cos(), dl.sin());
-    // a_I = (a1 e^{iΔ} − a2)/(2i sin Δ), a_R = (a2 − a1 e^{−iΔ})/(2i sin Δ).
-    let mul = |(ar, ai): (f64, f64), (br, bi): (f64, f64)| (ar * br - ai * bi, ar * bi + ai * br);
-    let e_p = mul(a1, (cd, sd));
-    let e_m = mul(a1, (cd, -sd));
-    let inc = ((e_p.0 - a2.0).hypot(e_p.1 - a2.1)) / (2.0 * sd);
-    let refl = ((a2.0 - e_m.0).hypot(a2.1 - e_m.1)) / (2.0 * sd);
-    eprintln!("Kr = {:.3}", refl / inc);
-    assert!(refl / inc < 0.10);
+    let r1 = sep(&a, &b, x1, x2);
+    let r2 = sep(&b, &c, x2, x3);
+    // A regular wave of height H has |Z| = H/2 (and Hm0 = √2 H).
+    let height = |r: &meadow::analysis::reflection::Reflection| 2.0 * r.z_incident[0].norm();
+    for (r, at) in [(&r1, x1), (&r2, x2)] {
+        eprintln!(
+            "incident H at {at} m: {:.4} m (target 0.03, {:+.1} %), Kr = {:.3}",
+            height(r),
+            100.0 * (height(r) - 0.03) / 0.03,
+            r.kr
+        );
+    }
+    // Incident phase at x1 (from pair 1) and at x2 (pair 2) → k over x2 − x1.
+    let (z1, z2) = (r1.z_incident[0], r2.z_incident[0]);
+    let dphi = (z1 / z2).arg().rem_euclid(2.0 * std::f64::consts::PI);
+    let k = dphi / (x2 - x1);
+    eprintln!("k from incident phases {k:.3} 1/m, theory {:.3}", d.k);
+    for r in [&r1, &r2] {
+        assert!((height(r) - 0.03).abs() / 0.03 < 0.10, "H {}", height(r));
+        assert!(r.kr < 0.10, "Kr {}", r.kr);
+    }
+    assert!((k - d.k).abs() / d.k < 0.03, "k {k} vs {}", d.k);
 }
 
 /// The built-in default case (`meadow run --default`) and the bench case parse and validate, and

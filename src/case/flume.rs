@@ -283,17 +283,35 @@ pub enum Diffusion {
     Fourtakas,
 }
 
-/// `[numerics]` as written (all optional; defaults are the bench values).
+/// `[numerics]` as written (all optional).
+///
+/// Defaults are chosen for carrying waves over many wavelengths, and differ from the bench case's
+/// DualSPHysics values (coefh 1.0, α 0.01, which `meadow bench` states explicitly) in two places,
+/// both settled on a bare flume against linear theory (depth 0.3 m, dp 0.015 m (depth/dp 20),
+/// H 0.03 m, T 1.2 s, first-order piston; `tests/flume.rs` and the README give the figures):
+///
+/// - **coefh = 1.5** (h = 2.12 dp, support 4.24 dp). With coefh = 1.0 (support 2.83 dp, ~25
+///   neighbours) the waves run 6–7 % fast (k 3.32 vs 3.55 m⁻¹ from the gauge phases) and are
+///   10 % low 0.5 m from the paddle whatever α; coefh 1.2 gives k −1.5 %, coefh 1.5 −0.2 %. This
+///   is the kernel-width dependence reported by Colagrossi, Souto-Iglesias, Antuono & Marrone
+///   (2013, Phys. Rev. E 87, 023302): with too few neighbours, spurious vorticity over-damps
+///   gravity waves; they recommend h/dp ≥ 2.
+/// - **α = 0.001**. Monaghan's artificial viscosity acts as a kinematic viscosity
+///   ν = α h c0 / 8 in 2D (Monaghan 2005, Rep. Prog. Phys. 68, §5.2). At α = 0.01 that is
+///   ~10⁻³ m²/s here, a thousand times water's, and the laminar bottom boundary layer plus bulk
+///   dissipation of linear theory (e.g. Dean & Dalrymple 1991, §7.3) predict ~7 % of height lost per
+///   metre; measured: −11 % at 2 m, −16 % at 3 m. α = 0.001 lost −6 % at 2 m, −8 % at 3 m
+///   (including ≈ −3 % already 0.5 m from the paddle), and stayed stable.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsFile {
-    /// h = coefh·√2·dp (default 1.0).
+    /// h = coefh·√2·dp (default 1.5).
     pub coefh: Option<f64>,
     /// c0 = coefsound·√(g·depth) (default 20).
     pub coefsound: Option<f64>,
     /// CFL number (default 0.2).
     pub cfl: Option<f64>,
-    /// Monaghan artificial-viscosity α (default 0.01).
+    /// Monaghan artificial-viscosity α (default 0.001).
     pub viscosity: Option<f64>,
     /// `fourtakas` (default), `molteni` or `none`.
     pub diffusion: Option<Diffusion>,
@@ -334,7 +352,7 @@ impl NumericsFile {
     /// Check the numerical parameters.
     pub fn validate(&self) -> Result<Numerics, CaseError> {
         Ok(Numerics {
-            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.0), 0.5, 2.0, "")?,
+            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.5), 0.5, 2.0, "")?,
             coefsound: check_range(
                 "numerics.coefsound",
                 self.coefsound.unwrap_or(20.0),
@@ -345,7 +363,7 @@ impl NumericsFile {
             cfl: check_range("numerics.cfl", self.cfl.unwrap_or(0.2), 0.01, 0.5, "")?,
             viscosity: check_range(
                 "numerics.viscosity",
-                self.viscosity.unwrap_or(0.01),
+                self.viscosity.unwrap_or(0.001),
                 0.0,
                 1.0,
                 "",
