@@ -113,8 +113,10 @@ fn hydrostatic_tank_settles_to_rho_g_z() {
 /// half-mass leading edge of the connected fluid ([`meadow::sph::gauges::front`]), not the
 /// foremost particle.
 ///
-/// NOT MET, hence ignored (≈ 15 s in release). Measured (bench numerics, α = 0.01, coefh = 1):
-/// against MM +13.0 % (T* = 0.83), +16.3 % (1.22), +13.1 % (2.00); against K&O −1.4 … +15.5 %.
+/// NOT MET, hence ignored (≈ 15 s in release). Measured with the default numerics (coefh 1.5,
+/// α 0.001): against MM +11.0 % (T* = 0.83), +13.8 % (1.22), +11.1 % (2.00); against K&O −1.9 …
+/// +13.9 % (the error grows with T*). With the bench numerics (α = 0.01, coefh = 1): +13.0 %,
+/// +16.3 %, +13.1 %; K&O −1.4 … +15.5 %.
 /// The front measure is not the cause (the half-mass edge equals the foremost particle + dp/2 to
 /// 0.001 L: the tongue is compact), nor mainly the kernel (coefh = 1.2: +11.8/+14.9/+12.1 %;
 /// coefh = 1.5: +10.7/+13.5/+10.2 %). The simulated front equals the MM curve shifted by a nearly
