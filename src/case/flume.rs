@@ -295,12 +295,13 @@ pub enum Diffusion {
 ///   10 % low 0.5 m from the paddle whatever α; coefh 1.2 gives k −1.5 %, coefh 1.5 −0.2 %. This
 ///   is the kernel-width dependence reported by Colagrossi, Souto-Iglesias, Antuono & Marrone
 ///   (2013, Phys. Rev. E 87, 023302): with too few neighbours, spurious vorticity over-damps
-///   gravity waves; they recommend h/dp ≥ 2.
+///   gravity waves, and the neighbour count needed grows with the Reynolds number.
 /// - **α = 0.001**. Monaghan's artificial viscosity acts as a kinematic viscosity
-///   ν = α h c0 / 8 in 2D (Monaghan 2005, Rep. Prog. Phys. 68, §5.2). At α = 0.01 that is
-///   ~10⁻³ m²/s here, a thousand times water's, and the laminar bottom boundary layer plus bulk
-///   dissipation of linear theory (e.g. Dean & Dalrymple 1991, §7.3) predict ~7 % of height lost per
-///   metre; measured: −11 % at 2 m, −16 % at 3 m. α = 0.001 lost −6 % at 2 m, −8 % at 3 m
+///   ν = α h c0 / (2(d + 2)) = α h c0 / 8 in 2D (Monaghan 2005, Rep. Prog. Phys. 68, 1703). At
+///   α = 0.01 that is ~10⁻³ m²/s here, a thousand times water's, and linear theory's laminar
+///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348), an estimate
+///   made for this choice, not code of meadow — predicts ~7 % of height lost per metre; measured:
+///   −11 % at 2 m, −16 % at 3 m. α = 0.001 lost −6 % at 2 m, −8 % at 3 m
 ///   (including ≈ −3 % already 0.5 m from the paddle), and stayed stable.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

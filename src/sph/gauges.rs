@@ -10,8 +10,8 @@
 //! * Surge front (dam break): the largest `x` at which the same kernel-summed fluid mass reaches
 //!   half the deep-fluid value `0.5 ρ0` anywhere on the vertical — the leading edge of the
 //!   connected fluid, as Colagrossi & Landrini (2003) and DualSPHysics compare it, rather than the
-//!   largest particle `x` (a lone particle sums only `m W(0) = 7 ρ0 dp²/(4π h²) = 7ρ0/(8π) ≈ 0.28 ρ0`
-//!   at h = √2 dp, so spray cannot count). For a compact block whose last column sits at `x_c` the
+//!   largest particle `x` (a lone particle sums only `m W(0) = 7 ρ0 dp²/(4π h²)`, 0.28 ρ0 at
+//!   h = √2 dp and less for wider kernels, so spray cannot count). For a compact block whose last column sits at `x_c` the
 //!   half-mass edge is at `x_c + dp/2`, the block's material edge.
 //! * Velocity at `(x, z)`: the Shepard-normalised interpolation
 //!   `u(r) = Σ_b V_b u_b W_b / Σ_b V_b W_b`, `V_b = m_b/ρ_b` (Shepard 1968); NaN when no fluid
