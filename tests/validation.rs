@@ -86,6 +86,7 @@ fn opts<'a>(tmp: &Path, tier: &str, runner: validate::Runner<'a>) -> Options<'a>
         threads: 1,
         runner,
         rows: Default::default(),
+        reuse: None,
     }
 }
 
@@ -420,6 +421,7 @@ fn cli_rejects_bad_tier_and_case() {
         root: repo().join("validation"),
         out: std::env::temp_dir().join("meadow-validate-cli-test"),
         replay: None,
+        reuse: None,
     };
     let e = run(mk("fast", "x")).unwrap_err().to_string();
     assert!(
@@ -559,6 +561,7 @@ fn quick_tier_of_every_case_passes() {
         threads: 1,
         runner: &validate::solver_runner,
         rows: Default::default(),
+        reuse: None,
     };
     let mut failed = Vec::new();
     for r in validate::run_all(&dirs, &o, cores) {
@@ -626,4 +629,74 @@ fn every_assembled_case_validates_under_the_solver_formats() {
         }
     }
     assert!(errors.is_empty(), "{}", errors.join("\n"));
+}
+
+/// `--reuse`: a finished run whose assembled case.toml is unchanged is taken as it is (the runner
+/// is not called and the checks see the same record); a run whose case changed, or one that did
+/// not finish (no summary.json), is run again.
+#[test]
+fn reuse_takes_finished_identical_runs_and_reruns_the_rest() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("reuse");
+    let checks = |height: &str| {
+        format!(
+            r#"
+[analysis]
+t_start = 0.0
+segment = 40.0
+[[runs]]
+name = "same"
+[[runs]]
+name = "changed"
+[runs.set]
+"wavemaker.height" = {height}
+[[checks]]
+quantity = {{ kind = "hrms", run = "same", gauge = "a" }}
+reference = {{ value = 0.1 }}
+tolerance = {{ quick = {{ rel = 1e-12 }} }}
+source = "closed form 2a"
+"#
+        )
+    };
+    write_case(&dir, CASE, &checks("0.1"));
+    let calls = std::sync::Mutex::new(Vec::<String>::new());
+    let runner =
+        |toml: &str, run: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
+            calls.lock().unwrap().push(run.to_string());
+            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
+            if run != "changed" {
+                std::fs::write(out.join("summary.json"), "{}").unwrap();
+            }
+            Ok(())
+        };
+    let mut o = opts(tmp.path(), "quick", &runner);
+    let first = validate::run_case_dir(&dir, &o).unwrap();
+    assert!(first.checks[0].pass, "{:?}", first.checks[0]);
+    assert_eq!(*calls.lock().unwrap(), ["same", "changed"]);
+    // Same case, reuse on: `same` finished and is unchanged; `changed` never wrote summary.json.
+    o.reuse = Some(tmp.path().join("reports"));
+    calls.lock().unwrap().clear();
+    let second = validate::run_case_dir(&dir, &o).unwrap();
+    assert_eq!(*calls.lock().unwrap(), ["changed"]);
+    assert_eq!(second.checks[0].value, first.checks[0].value);
+    // Reusing into a different reports folder copies the record over.
+    o.reports = tmp.path().join("elsewhere");
+    calls.lock().unwrap().clear();
+    let third = validate::run_case_dir(&dir, &o).unwrap();
+    assert_eq!(*calls.lock().unwrap(), ["changed"]);
+    assert!(tmp.path().join("elsewhere/reuse/same/gauges.csv").is_file());
+    assert_eq!(third.checks[0].value, first.checks[0].value);
+    // A changed case is not reused.
+    write_case(
+        &dir,
+        CASE,
+        &checks("0.1").replace(
+            "name = \"same\"",
+            "name = \"same\"\n[runs.set]\n\"run.duration\" = 30.0",
+        ),
+    );
+    calls.lock().unwrap().clear();
+    o.reports = tmp.path().join("reports");
+    validate::run_case_dir(&dir, &o).unwrap();
+    assert_eq!(*calls.lock().unwrap(), ["same", "changed"]);
 }

@@ -29,8 +29,14 @@ pub struct Args {
     /// `<case>/<run>/gauges.csv` and `summary.json`) instead of running the solver; a run missing
     /// there fails. For changed checks or tolerances, or a run that was interrupted after some
     /// of its runs finished.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "reuse")]
     pub replay: Option<PathBuf>,
+    /// Take every run already finished in this reports folder whose `case.toml` is exactly the
+    /// one this invocation would run (`gauges.csv` and `summary.json` present) and run only the
+    /// others: to add rows or runs to a report, or to finish an interrupted validation. The
+    /// solver's version is not compared: after a change to the solver, run without it.
+    #[arg(long)]
+    pub reuse: Option<PathBuf>,
 }
 
 /// The runner of `--replay DIR`: copy `DIR/<case>/<run>/{gauges.csv, summary.json}` into the run's
@@ -144,6 +150,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         threads: (cores / args.jobs).max(1),
         runner: &crate::validate::solver_runner,
         rows,
+        reuse: args.reuse.clone(),
     };
     let replay = args.replay.clone();
     let replay_fn =

@@ -229,6 +229,31 @@ pub struct Options<'a> {
     /// Series rows to run instead of the tier's, per case name (`--case NAME:ROW,ROW`); cases
     /// not in the map run their tier's rows.
     pub rows: BTreeMap<String, Vec<String>>,
+    /// `--reuse DIR`: a run whose `DIR/<case>/<run>/case.toml` is exactly the text this
+    /// invocation assembles, and which finished (`gauges.csv` and `summary.json` present), is
+    /// taken from there instead of being run again; every other run goes to the runner.
+    pub reuse: Option<PathBuf>,
+}
+
+/// Whether `DIR/<case>/<run>` holds a finished run of exactly `text` (see [`Options::reuse`]).
+fn reusable(dir: &Path, text: &str) -> bool {
+    std::fs::read_to_string(dir.join("case.toml")).is_ok_and(|t| t == text)
+        && dir.join("gauges.csv").is_file()
+        && dir.join("summary.json").is_file()
+}
+
+/// Copy a finished run's files (those the evaluation reads, and its figures) from `from` to `to`.
+fn copy_run(from: &Path, to: &Path) -> std::io::Result<()> {
+    if from.canonicalize().ok() == to.canonicalize().ok() {
+        return Ok(());
+    }
+    for e in std::fs::read_dir(from)? {
+        let e = e?;
+        if e.file_type()?.is_file() {
+            std::fs::copy(e.path(), to.join(e.file_name()))?;
+        }
+    }
+    Ok(())
 }
 
 /// Run every run of one case folder and evaluate its checks.
@@ -324,16 +349,27 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
             let run_dir = out_root.join(&rn);
             std::fs::create_dir_all(&run_dir)?;
             let text = toml::to_string(&case)?;
-            std::fs::write(run_dir.join("case.toml"), &text)?;
-            let t0 = std::time::Instant::now();
-            match (opts.runner)(&text, &rn, dir, &run_dir, opts.threads) {
-                Ok(()) => {}
-                Err(RunFailure::Failed(m)) => {
-                    failures.push(format!("{rn}: {m}"));
-                    continue;
+            let earlier = opts
+                .reuse
+                .as_ref()
+                .map(|d| d.join(&name).join(&rn))
+                .filter(|d| reusable(d, &text));
+            if let Some(from) = earlier {
+                copy_run(&from, &run_dir)
+                    .map_err(|e| anyhow::anyhow!("--reuse {}: {e}", from.display()))?;
+                eprintln!("{name}/{rn}: reused the finished run in {}", from.display());
+            } else {
+                std::fs::write(run_dir.join("case.toml"), &text)?;
+                let t0 = std::time::Instant::now();
+                match (opts.runner)(&text, &rn, dir, &run_dir, opts.threads) {
+                    Ok(()) => {}
+                    Err(RunFailure::Failed(m)) => {
+                        failures.push(format!("{rn}: {m}"));
+                        continue;
+                    }
                 }
+                run_seconds.insert(rn.clone(), t0.elapsed().as_secs_f64());
             }
-            run_seconds.insert(rn.clone(), t0.elapsed().as_secs_f64());
             let record = match GaugeRecord::read(&run_dir.join("gauges.csv")) {
                 Ok(r) => r,
                 Err(m) => {
