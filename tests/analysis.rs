@@ -887,3 +887,67 @@ fn cli_decay_json() {
         "{err}"
     );
 }
+
+/// Regular waves decaying over a patch as Dalrymple et al. (1984) predict,
+/// `H(x) = H0/(1 + β(x − 3))` on 3 ≤ x ≤ 7 m (constant outside), with a reflected wave of 3 % of
+/// H0 travelling back (a damping zone's or a patch's reflection): the β fitted to the incident
+/// heights of three-gauge arrays (±0.35 m around each station inside the patch, 0.7 m wide just
+/// outside it at its ends, as case c has them) is within 2 %
+/// of the true β, while the local heights' partial standing wave throws it off by more. This is
+/// why case c fits the incident heights.
+#[test]
+fn incident_heights_recover_dalrymple_decay_under_a_partial_standing_wave() {
+    use meadow::analysis::reflection::separate_regular;
+    let (period, depth, dt) = (1.6, 0.4, 0.02);
+    let (h0, beta) = (0.0753, 0.0934);
+    let w = 2.0 * PI / period;
+    let k = wavenumber(w, depth);
+    let amp = |x: f64| 0.5 * h0 / (1.0 + beta * (x.clamp(3.0, 7.0) - 3.0));
+    // Incident phase accumulated as exp(−ikx); reflected wave constant, phase φ at x = 0.
+    let n = (20.0 * period / dt) as usize;
+    let eta = |x: f64, phi: f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                amp(x) * (w * t - k * x).cos() + 0.03 * 0.5 * h0 * (w * t + k * x + phi).cos()
+            })
+            .collect()
+    };
+    let stations = [3.0, 4.0, 5.0, 6.0, 7.0];
+    let mut worst_local: f64 = 0.0;
+    for phi in [0.0, 1.3, 2.6, 4.0, 5.2] {
+        let mut inc = Vec::new();
+        let mut local = Vec::new();
+        for &xs in &stations {
+            // Inside the patch a symmetric array; at its ends the array lies outside it.
+            let xa = if xs <= 3.0 {
+                [xs - 0.7, xs - 0.35, xs]
+            } else if xs >= 7.0 {
+                [xs, xs + 0.35, xs + 0.7]
+            } else {
+                [xs - 0.35, xs, xs + 0.35]
+            };
+            let rec: Vec<Vec<f64>> = xa.iter().map(|&x| eta(x, phi)).collect();
+            let refs: Vec<&[f64]> = rec.iter().map(|v| v.as_slice()).collect();
+            let (zi, _) = separate_regular(&refs, &xa, depth, dt, period).unwrap();
+            inc.push(2.0 * zi.norm());
+            // Local height of the middle gauge: max − min over the record.
+            let m = &rec[1];
+            let hl = m.iter().cloned().fold(f64::MIN, f64::max)
+                - m.iter().cloned().fold(f64::MAX, f64::min);
+            local.push(hl);
+        }
+        let fit = fit_hyperbolic(&stations, &inc).unwrap();
+        assert!(
+            (fit.beta - beta).abs() < 0.02 * beta,
+            "phase {phi}: incident-height beta {} vs {beta}",
+            fit.beta
+        );
+        let fl = fit_hyperbolic(&stations, &local).unwrap();
+        worst_local = worst_local.max((fl.beta - beta).abs() / beta);
+    }
+    assert!(
+        worst_local > 0.05,
+        "the test's reflection should matter for local heights (worst {worst_local})"
+    );
+}

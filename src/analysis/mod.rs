@@ -213,6 +213,22 @@ pub enum AnalysisError {
         /// The rule applied.
         rule: String,
     },
+    /// A single-frequency separation whose gauge array cannot tell incident from reflected.
+    #[error(
+        "gauges at x = {positions} m cannot separate incident and reflected waves of wavelength \
+         {wavelength:.4} m: least-squares condition number {kappa:.1} > {max:.1} (Goda & Suzuki's \
+         at spacing/L = 0.05); move a gauge so that no two are near a multiple of L/2 apart"
+    )]
+    IllConditionedArray {
+        /// The positions, as written.
+        positions: String,
+        /// Wavelength at the analysed frequency [m].
+        wavelength: f64,
+        /// Condition number of the normal matrix.
+        kappa: f64,
+        /// Largest admitted.
+        max: f64,
+    },
     /// A wave height in a decay table is not positive (or not finite).
     #[error("height {index} = {value} m: decay fits need finite heights > 0")]
     BadHeight {

@@ -261,6 +261,123 @@ pub fn separate(
     Ok(res)
 }
 
+/// Incident and reflected complex amplitudes of a **regular** wave of period `period` [s]
+/// recorded by any number (≥ 2) of gauges at `x[p]` [m], in depth `depth` [m], sampled every
+/// `dt` [s].
+///
+/// The amplitude of the fundamental at each gauge is a direct DFT at `ω = 2π/T` over the
+/// largest whole number of periods in the record, `B_p = (2/N) Σ_n η_p[n] e^{−iω n dt}` (no
+/// window: over whole periods the fundamental is exactly on a bin). The model is the one of the
+/// module doc, `B_p = Z_I e^{−ik(x_p − x_0)} + Z_R e^{+ik(x_p − x_0)}`, `k` from linear dispersion,
+/// solved in the least-squares sense as Mansard & Funke (1980) do for three gauges; for two or
+/// three gauges this is their solution (and Goda & Suzuki's for two), for more it is the same
+/// estimator with more equations. With `A = [e^{−ikx_p}, e^{+ikx_p}]` the normal matrix is
+/// `[[n, s], [s̄, n]]`, `s = Σ e^{2ikx_p}`, and
+/// `Z_I = (n u_1 − s u_2)/(n² − |s|²)`, `Z_R = (n u_2 − s̄ u_1)/(n² − |s|²)` with
+/// `u_1 = Σ e^{+ikx_p} B_p`, `u_2 = Σ e^{−ikx_p} B_p`. The array must pass the condition rule of
+/// the module doc ([`max_condition`]), else an error names the positions and the wavelength.
+///
+/// Used where a partial standing wave (a reflection from the far end) modulates the local height
+/// along the flume: `2|Z_I|` is the progressive wave's height, free of the `L/2` modulation. An
+/// incident wave that decays across the array is returned at about the array's centre when the
+/// array is symmetric (first order in the decay over the array).
+///
+/// Returns `(Z_I, Z_R)` referred to `x[0]`.
+pub fn separate_regular(
+    eta: &[&[f64]],
+    x: &[f64],
+    depth: f64,
+    dt: f64,
+    period: f64,
+) -> Result<(Complex64, Complex64), AnalysisError> {
+    if !(depth.is_finite() && depth > 0.0) {
+        return Err(AnalysisError::BadDepth(depth));
+    }
+    check_sampling("dt", dt)?;
+    check_sampling("period", period)?;
+    if x.len() < 2 {
+        return Err(AnalysisError::GaugeCount { n: x.len() });
+    }
+    for i in 0..x.len() {
+        for j in i + 1..x.len() {
+            let scale = x[i].abs().max(x[j].abs()).max(1.0);
+            if !x[i].is_finite() || !x[j].is_finite() || (x[i] - x[j]).abs() <= 1e-12 * scale {
+                return Err(AnalysisError::CoincidingGauges {
+                    i,
+                    j,
+                    xi: x[i],
+                    xj: x[j],
+                });
+            }
+        }
+    }
+    if eta.len() != x.len() {
+        return Err(AnalysisError::LengthMismatch {
+            what: "gauge records".into(),
+            got: eta.len(),
+            expected: x.len(),
+        });
+    }
+    let len = eta[0].len();
+    for (p, e) in eta.iter().enumerate() {
+        if e.len() != len {
+            return Err(AnalysisError::LengthMismatch {
+                what: format!("gauge {p} record"),
+                got: e.len(),
+                expected: len,
+            });
+        }
+        check_finite(&format!("gauge {p}"), e)?;
+    }
+    let periods = (len as f64 * dt / period).floor();
+    let n = ((periods * period / dt).round() as usize).min(len);
+    if periods < 1.0 || n < 4 {
+        return Err(AnalysisError::TooShort {
+            len,
+            needed: format!("at least one wave period ({period} s) of samples at dt = {dt} s"),
+        });
+    }
+    let omega = 2.0 * PI / period;
+    let k = wavenumber(omega, depth);
+    let b: Vec<Complex64> = eta
+        .iter()
+        .map(|e| {
+            let mean = e[..n].iter().sum::<f64>() / n as f64;
+            let mut acc = Complex64::new(0.0, 0.0);
+            for (i, v) in e[..n].iter().enumerate() {
+                acc += Complex64::from_polar(v - mean, -omega * i as f64 * dt);
+            }
+            acc * (2.0 / n as f64)
+        })
+        .collect();
+    let np = x.len() as f64;
+    let mut s = Complex64::new(0.0, 0.0);
+    let (mut u1, mut u2) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+    for (p, &xp) in x.iter().enumerate() {
+        let kx = k * (xp - x[0]);
+        s += Complex64::from_polar(1.0, 2.0 * kx);
+        u1 += Complex64::from_polar(1.0, kx) * b[p];
+        u2 += Complex64::from_polar(1.0, -kx) * b[p];
+    }
+    let kappa = (np + s.norm()) / (np - s.norm());
+    if kappa.is_nan() || kappa > max_condition() {
+        return Err(AnalysisError::IllConditionedArray {
+            positions: x
+                .iter()
+                .map(|v| format!("{v}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            wavelength: 2.0 * PI / k,
+            kappa,
+            max: max_condition(),
+        });
+    }
+    let det = np * np - s.norm_sqr();
+    let zi = (u1 * np - s * u2) / det;
+    let zr = (u2 * np - s.conj() * u1) / det;
+    Ok((zi, zr))
+}
+
 /// Goda & Suzuki (1976) for one bin, or `None` outside `0.05 ≤ |Δl|/L ≤ 0.45`.
 fn goda_suzuki(k: f64, dl: f64, b1: Complex64, b2: Complex64) -> Option<(Complex64, Complex64)> {
     let ratio = (k * dl).abs() / (2.0 * PI);
@@ -320,6 +437,65 @@ mod tests {
         let beta = 2.0 * PI * 0.05;
         let s = 2.0 * beta.cos().abs();
         assert!(((2.0 + s) / (2.0 - s) - max_condition()).abs() < 1e-9 * max_condition());
+    }
+
+    /// Synthetic partial standing wave: incident H 0.08 m, reflected 0.1 of it with a phase,
+    /// plus a 2nd harmonic (off-frequency, so it must not leak into the fundamental).
+    fn synthetic(
+        x: &[f64],
+        zi: Complex64,
+        zr: Complex64,
+        period: f64,
+        depth: f64,
+        dt: f64,
+        n: usize,
+    ) -> Vec<Vec<f64>> {
+        let w = 2.0 * PI / period;
+        let k = wavenumber(w, depth);
+        x.iter()
+            .map(|&xp| {
+                (0..n)
+                    .map(|i| {
+                        let t = i as f64 * dt;
+                        let z = zi * Complex64::from_polar(1.0, -k * (xp - x[0]))
+                            + zr * Complex64::from_polar(1.0, k * (xp - x[0]));
+                        (z * Complex64::from_polar(1.0, w * t)).re
+                            + 0.004 * (2.0 * w * t - 2.0 * k * xp).cos()
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn regular_separation_recovers_incident_and_reflected_amplitudes() {
+        let (period, depth, dt) = (1.6, 0.4, 0.02);
+        let zi = Complex64::from_polar(0.04, 0.3);
+        let zr = Complex64::from_polar(0.004, -1.1);
+        // 25.3 periods of record: the DFT must use whole periods only.
+        let n = (25.3 * period / dt) as usize;
+        for x in [
+            vec![3.0, 3.7],
+            vec![2.65, 3.0, 3.35],
+            vec![2.0, 2.4, 3.1, 3.9, 4.6],
+        ] {
+            let rec = synthetic(&x, zi, zr, period, depth, dt, n);
+            let refs: Vec<&[f64]> = rec.iter().map(|v| v.as_slice()).collect();
+            let (gi, gr) = separate_regular(&refs, &x, depth, dt, period).unwrap();
+            assert!((gi - zi).norm() < 1e-3 * zi.norm(), "{x:?}: {gi} vs {zi}");
+            assert!((gr - zr).norm() < 1e-2 * zr.norm(), "{x:?}: {gr} vs {zr}");
+        }
+        // Gauges half a wavelength apart cannot separate: the error says so.
+        let l = 2.0 * PI / wavenumber(2.0 * PI / period, depth);
+        let x = [3.0, 3.0 + l / 2.0];
+        let rec = synthetic(&x, zi, zr, period, depth, dt, n);
+        let refs: Vec<&[f64]> = rec.iter().map(|v| v.as_slice()).collect();
+        let e = separate_regular(&refs, &x, depth, dt, period).unwrap_err();
+        assert!(e.to_string().contains("condition number"), "{e}");
+        assert!(matches!(
+            separate_regular(&refs[..1], &x[..1], depth, dt, period),
+            Err(AnalysisError::GaugeCount { n: 1 })
+        ));
     }
 
     #[test]

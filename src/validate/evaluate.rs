@@ -177,7 +177,46 @@ impl Ctx<'_> {
                 },
                 row,
             ),
+            Height::Incident => self.incident_height(self.run(run, row)?, gauge),
         }
+    }
+
+    /// `2|Z_I|` of the regular wave over `gauge`'s array (`[analysis.arrays]`).
+    fn incident_height(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
+        let names = self.analysis.arrays.get(gauge).ok_or_else(|| {
+            format!(
+                "height = \"incident\" at gauge `{gauge}`: no array for it in [analysis.arrays] \
+                 (have: {})",
+                self.analysis
+                    .arrays
+                    .keys()
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })?;
+        let period = get_f64(&r.case, "wavemaker.period").ok_or_else(|| {
+            format!(
+                "height = \"incident\" is for regular waves: run `{}` has no wavemaker.period",
+                r.dir.display()
+            )
+        })?;
+        let depth = get_f64(&r.case, "flume.depth").ok_or("flume.depth missing")?;
+        let (t0, t1) = self.window(r);
+        let mut xs = Vec::new();
+        let mut recs = Vec::new();
+        let mut fs = 0.0;
+        for g in names {
+            xs.push(gauge_x(&r.case, g).ok_or_else(|| format!("gauge `{g}` has no x"))?);
+            let (x, f) = r.record.window(g, t0, t1)?;
+            fs = f;
+            recs.push(x);
+        }
+        let refs: Vec<&[f64]> = recs.iter().map(|v| v.as_slice()).collect();
+        let (zi, _) =
+            crate::analysis::reflection::separate_regular(&refs, &xs, depth, 1.0 / fs, period)
+                .map_err(|e| format!("incident height at `{gauge}`: {e}"))?;
+        Ok(2.0 * zi.norm())
     }
 
     fn mean_over(
@@ -374,15 +413,25 @@ impl Ctx<'_> {
                 num(r, "wavemaker.hs").or_else(|_| num(r, "wavemaker.height"))
             }
             Theory::TargetPeriod { run } => Self::target_period(self.run(run, row)?),
-            Theory::Dalrymple { run, gauge, patch }
-            | Theory::MendezLosada { run, gauge, patch } => {
+            Theory::Dalrymple {
+                run,
+                gauge,
+                patch,
+                height,
+            }
+            | Theory::MendezLosada {
+                run,
+                gauge,
+                patch,
+                height,
+            } => {
                 let r = self.run(run, row)?;
                 let p = format!("vegetation.{patch}");
                 let a = num(r, &format!("{p}.n"))? * num(r, &format!("{p}.b"))?;
                 let l = num(r, &format!("{p}.height"))?;
                 let cd = cd_used(r, *patch)?;
                 let depth = num(r, "flume.depth")?;
-                let h0 = self.height(Height::Hrms, run, gauge, row)?;
+                let h0 = self.height(*height, run, gauge, row)?;
                 Ok(if matches!(t, Theory::Dalrymple { .. }) {
                     adapter::dalrymple_alpha(cd, a, h0, num(r, "wavemaker.period")?, depth, l)
                 } else {

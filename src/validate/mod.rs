@@ -291,6 +291,9 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
         over!(f_lo);
         over!(f_hi);
         over!(segment);
+        if !a.arrays.is_empty() {
+            analysis.arrays = a.arrays.clone();
+        }
     }
     let rows = rows_selected(
         &spec,

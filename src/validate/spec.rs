@@ -60,6 +60,11 @@ pub struct Analysis {
     /// Welch segment length [s] (default: record / 8, at least 8 peak periods).
     #[serde(default)]
     pub segment: Option<f64>,
+    /// Gauge arrays for `height = "incident"`: the gauge a height is asked at → the gauges
+    /// (itself included) whose records are separated into incident and reflected waves,
+    /// e.g. `p0 = ["p0m", "p0", "p0p"]`.
+    #[serde(default)]
+    pub arrays: BTreeMap<String, Vec<String>>,
 }
 
 /// One run: the base case plus overrides.
@@ -170,6 +175,11 @@ pub enum Height {
     Hrms,
     /// Spectral Hm0 = 4√m0.
     Hm0,
+    /// Regular waves only: the incident wave's height `2|Z_I|` at the fundamental, separated
+    /// from the reflected one by least squares over the gauge's array in `[analysis.arrays]`
+    /// ([`crate::analysis::reflection::separate_regular`]; Mansard & Funke 1980). Takes out the
+    /// `L/2` modulation a partial standing wave puts on the local height.
+    Incident,
 }
 
 /// The vocabulary of extracted quantities (`kind = …`). Runs are named unexpanded; with a
@@ -260,12 +270,15 @@ pub enum Theory {
     TargetHeight { run: String },
     /// The wavemaker's target `tp` (irregular) or `period` (regular).
     TargetPeriod { run: String },
-    /// Dalrymple et al. (1984) α̃ with H0 = Hrms measured at `gauge` (regular: Hrms = H).
+    /// Dalrymple et al. (1984) α̃ with H0 measured at `gauge` (`height`, default Hrms; for a
+    /// regular wave Hrms = H).
     Dalrymple {
         run: String,
         gauge: String,
         #[serde(default)]
         patch: usize,
+        #[serde(default)]
+        height: Height,
     },
     /// Mendez & Losada (2004) β̃ with Hrms0 measured at `gauge`, k from the target Tp.
     MendezLosada {
@@ -273,6 +286,8 @@ pub enum Theory {
         gauge: String,
         #[serde(default)]
         patch: usize,
+        #[serde(default)]
+        height: Height,
     },
     /// Stokes second-order bound harmonic amplitude for the target H, T, depth.
     Stokes2 { run: String },
