@@ -278,6 +278,7 @@ fn run_case_writes_all_outputs() {
     let mut case = small_wave_case(0.1);
     case.output.vtu_interval = Some(0.05);
     case.output.png_interval = Some(0.1);
+    case.output.png_x = Some((0.2, 1.2));
     let dir = tempfile::tempdir().unwrap();
     let opts = RunOptions {
         threads: 2,
@@ -337,6 +338,7 @@ fn bad_case_values_name_field_value_and_range() {
         ("[flume]\nlength = 5\ndepth = 0.5\n[numerics]\ncfl = 2\n[wavemaker]\nkind=\"regular\"\nheight=0.1\nperiod=1", "numerics.cfl"),
         ("[flume]\nlength = 5\ndepth = 0.5\ndamping = { x_start = 6 }\n[wavemaker]\nkind=\"regular\"\nheight=0.1\nperiod=1", "flume.damping.x_start"),
         ("[flume]\nlength = 5\ndepth = 0.5\n[wavemaker]\nkind=\"regular\"\nheight=0.1\nperiod=1\n[[gauges]]\nname='a'\nx=7", "gauges[0].x"),
+        ("[flume]\nlength = 5\ndepth = 0.5\n[wavemaker]\nkind=\"regular\"\nheight=0.1\nperiod=1\n[output]\npng_x = [3.0, 2.0]", "output.png_x"),
     ];
     for (text, field) in cases {
         let e = CaseFile::from_toml(text)
@@ -619,4 +621,24 @@ fn surge_front_is_material_edge_not_spray() {
     sim.refresh_cells();
     let y = meadow::sph::gauges::front(&sim, 0.0, 2.0 * l);
     assert!((y - l).abs() < 0.05 * dp, "front with spray {y} vs {l}");
+}
+
+/// The snapshot's canopy outline follows the bed: over a beach the bed polyline takes the bed
+/// vertex inside the patch, and the top lies the canopy height above it (dashed drag height only
+/// where an effective height differs).
+#[test]
+fn canopy_outline_follows_the_bed() {
+    let text = "[flume]\nlength = 10\ndepth = 0.5\n[[flume.beach]]\nx_start = 4\nslope = 0.1\n\
+                [wavemaker]\nkind=\"regular\"\nheight=0.1\nperiod=1\n\
+                [[vegetation]]\nx_start = 3\nx_end = 5\nheight = 0.2\nn = 100\nb = 0.01\ncd = 1.0";
+    let c = CaseFile::from_toml(text).unwrap().validate("t").unwrap();
+    let o = meadow::sph::run::canopy_outlines(&c);
+    assert_eq!(o.len(), 1);
+    let xs: Vec<f64> = o[0].bed.iter().map(|p| p.0).collect();
+    assert_eq!(xs, vec![3.0, 4.0, 5.0]);
+    for (b, t) in o[0].bed.iter().zip(&o[0].top) {
+        assert!((b.1 - c.flume.bed_z(b.0)).abs() < 1e-12);
+        assert!((t.1 - b.1 - 0.2).abs() < 1e-12);
+    }
+    assert!(o[0].drag_top.is_none());
 }

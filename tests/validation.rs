@@ -700,3 +700,75 @@ source = "closed form 2a"
     validate::run_case_dir(&dir, &o).unwrap();
     assert_eq!(*calls.lock().unwrap(), ["same", "changed"]);
 }
+
+/// The free long wave: a record equal to the wavemaker's phase-resolved bound long wave (Schäffer
+/// 1996 G⁻ at the gauge) plus a free long wave `A cos(2π 0.1 t)` gives back the free wave's
+/// variance `A²/2` (the bound part cancels exactly), and the record of the bound wave alone gives
+/// a variance below 1e-6 of it.
+#[test]
+fn free_long_wave_variance_removes_the_bound_wave() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("flw");
+    let case = r#"
+[flume]
+length = 14.0
+depth = 0.5
+[wavemaker]
+kind = "irregular"
+order = 2
+spectrum = "jonswap"
+hs = 0.05
+tp = 1.5
+gamma = 3.3
+f_min = 0.333
+f_max = 2.0
+components = 100
+seed = 7
+ramp = 3.0
+[run]
+duration = 200.0
+[[gauges]]
+name = "g"
+x = 4.0
+"#;
+    write_case(
+        &dir,
+        case,
+        r#"
+[analysis]
+t_start = 0.0
+t_end = 160.0
+segment = 40.0
+[[runs]]
+name = "free"
+[[runs]]
+name = "bound"
+[[checks]]
+quantity = { kind = "free_long_wave_variance", run = "free", gauge = "g", f_cut = 0.333 }
+reference = { value = 2.0e-6 }
+tolerance = { quick = { rel = 0.01 } }
+source = "synthetic: A = 2 mm free wave at 0.1 Hz, A^2/2"
+[[checks]]
+quantity = { kind = "free_long_wave_variance", run = "bound", gauge = "g", f_cut = 0.333 }
+tolerance = { quick = { max = 2.0e-12 } }
+source = "synthetic: bound wave only"
+"#,
+    );
+    let runner =
+        |toml: &str, name: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
+            let amp = if name.starts_with("free") { 0.002 } else { 0.0 };
+            let t: Vec<f64> = (0..=4000).map(|i| i as f64 / 20.0).collect();
+            let b =
+                meadow::validate::adapter::bound_long_wave_series(toml, 4.0, 0.333, &t).unwrap();
+            let bmax = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(bmax > 1e-4, "the bound long wave should be there ({bmax})");
+            write_gauges(toml, out, &|_, _, tt| {
+                let i = (tt * 20.0).round() as usize;
+                b[i] + amp * (2.0 * PI * 0.1 * tt).cos()
+            });
+            Ok(())
+        };
+    let r = validate::run_case_dir(&dir, &opts(tmp.path(), "quick", &runner)).unwrap();
+    assert!(r.checks[0].pass, "{:?}", r.checks[0]);
+    assert!(r.checks[1].pass, "{:?}", r.checks[1]);
+}

@@ -392,6 +392,8 @@ pub struct OutputFile {
     pub vtu_interval: Option<f64>,
     /// PNG snapshot interval [s] (none if absent).
     pub png_interval: Option<f64>,
+    /// PNG snapshots show only `x0 ≤ x ≤ x1` [m] (default: the whole flume).
+    pub png_x: Option<[f64; 2]>,
 }
 
 /// Validated outputs.
@@ -403,6 +405,8 @@ pub struct Output {
     pub vtu_interval: Option<f64>,
     /// PNG interval [s].
     pub png_interval: Option<f64>,
+    /// PNG x range [m].
+    pub png_x: Option<(f64, f64)>,
 }
 
 impl OutputFile {
@@ -420,6 +424,19 @@ impl OutputFile {
             )?,
             vtu_interval: opt("output.vtu_interval", self.vtu_interval)?,
             png_interval: opt("output.png_interval", self.png_interval)?,
+            png_x: match self.png_x {
+                None => None,
+                Some([a, b]) => {
+                    if !(a.is_finite() && b.is_finite() && b > a) {
+                        return Err(CaseError::new(
+                            "output.png_x",
+                            format!("[{a}, {b}]"),
+                            "must be two finite x positions [x0, x1] in m with x0 < x1",
+                        ));
+                    }
+                    Some((a, b))
+                }
+            },
         })
     }
 }

@@ -1,62 +1,220 @@
-//! PNG snapshot of the flume: fluid particles coloured by speed |v| (a blue→red ramp, scale in
-//! the caption), boundary particles grey. Works on the snapshot arrays handed to it.
+//! PNG snapshot of the flume: fluid particles coloured by the **horizontal velocity u** on a
+//! diverging scale (blue = negative, towards the paddle; white = 0; red = positive, away from
+//! it; symmetric about 0 at
+//! ±max|u| of the fluid in view, with a colour bar), boundary particles grey, and the vegetation
+//! canopies outlined (patch x range × bed to canopy top; the drag height dashed where an
+//! effective height differs). The view can be cropped to an x range (`output.png_x`); the
+//! vertical exaggeration of the picture is computed and stated in the caption.
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Draw a snapshot at time `t` to `path`; each particle is a filled square of side `dp`.
-/// `kind[i]` is 0 for boundary, 1 for fluid.
-#[allow(clippy::too_many_arguments)]
-pub fn draw(
-    path: &Path,
-    t: f64,
-    dp: f64,
-    x: &[f64],
-    z: &[f64],
-    u: &[f64],
-    w: &[f64],
-    kind: &[u8],
-) -> anyhow::Result<()> {
-    super::init_fonts();
-    let (mut x0, mut x1, mut z0, mut z1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for i in 0..x.len() {
-        x0 = x0.min(x[i]);
-        x1 = x1.max(x[i]);
-        z0 = z0.min(z[i]);
-        z1 = z1.max(z[i]);
+/// One canopy outline: `x0..x1`, and the bed and canopy-top heights along it.
+#[derive(Debug, Clone)]
+pub struct CanopyOutline {
+    /// Polyline `(x, z)` of the bed under the patch, increasing x.
+    pub bed: Vec<(f64, f64)>,
+    /// Polyline `(x, z)` of the canopy top (bed + rest height).
+    pub top: Vec<(f64, f64)>,
+    /// Polyline of the drag height (bed + effective height) if it differs from the top.
+    pub drag_top: Option<Vec<(f64, f64)>>,
+}
+
+/// What a snapshot shows.
+pub struct Frame<'a> {
+    /// Simulated time [s].
+    pub t: f64,
+    /// Particle spacing [m] (each particle is a filled square of this side).
+    pub dp: f64,
+    /// Positions [m].
+    pub x: &'a [f64],
+    /// Positions [m].
+    pub z: &'a [f64],
+    /// Horizontal velocity [m/s].
+    pub u: &'a [f64],
+    /// 0 boundary, 1 fluid.
+    pub kind: &'a [u8],
+    /// Canopies to outline.
+    pub canopies: &'a [CanopyOutline],
+    /// Only particles with `x0 ≤ x ≤ x1` (default: all).
+    pub crop: Option<(f64, f64)>,
+}
+
+/// Diverging colour of `s ∈ [−1, 1]`: blue (−1) → white (0) → red (+1).
+pub fn diverging(s: f64) -> RGBColor {
+    let s = if s.is_finite() {
+        s.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let (full, fade) = (1.0, 1.0 - s.abs());
+    let ch = |v: f64| (255.0 * v).round() as u8;
+    if s >= 0.0 {
+        // white → (200, 20, 30)
+        RGBColor(
+            ch(fade + (1.0 - fade) * 0.78 * full),
+            ch(fade + (1.0 - fade) * 0.08),
+            ch(fade + (1.0 - fade) * 0.12),
+        )
+    } else {
+        // white → (25, 60, 200)
+        RGBColor(
+            ch(fade + (1.0 - fade) * 0.10),
+            ch(fade + (1.0 - fade) * 0.24),
+            ch(fade + (1.0 - fade) * 0.78 * full),
+        )
     }
-    let vmax = (0..x.len())
-        .filter(|&i| kind[i] == 1)
-        .map(|i| (u[i] * u[i] + w[i] * w[i]).sqrt())
+}
+
+/// Draw `f` to `path`.
+pub fn draw(path: &Path, f: &Frame) -> anyhow::Result<()> {
+    super::init_fonts();
+    let inside = |i: usize| f.crop.is_none_or(|(a, b)| f.x[i] >= a && f.x[i] <= b);
+    let idx: Vec<usize> = (0..f.x.len()).filter(|&i| inside(i)).collect();
+    anyhow::ensure!(!idx.is_empty(), "no particle inside the snapshot's x range");
+    let (mut x0, mut x1, mut z0, mut z1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &i in &idx {
+        x0 = x0.min(f.x[i]);
+        x1 = x1.max(f.x[i]);
+        z0 = z0.min(f.z[i]);
+        z1 = z1.max(f.z[i]);
+    }
+    if let Some((a, b)) = f.crop {
+        x0 = a;
+        x1 = b;
+    }
+    let pad = f.dp;
+    let (x0, x1, z0, z1) = (x0 - pad, x1 + pad, z0 - pad, z1 + pad);
+    let umax = idx
+        .iter()
+        .filter(|&&i| f.kind[i] == 1)
+        .map(|&i| f.u[i].abs())
+        .filter(|v| v.is_finite())
         .fold(1e-9, f64::max);
-    let width = 1600u32;
-    let height =
-        ((width as f64) * (z1 - z0) / (x1 - x0).max(1e-9)).clamp(120.0, 1200.0) as u32 + 60;
+    // Plot area: 1500 px wide; height at true scale, raised to at least 240 px (then the
+    // picture is exaggerated vertically, by the factor the caption gives), at most 900 px.
+    let (bar_w, left, bottom, top_margin) = (110u32, 55u32, 40u32, 40u32);
+    let plot_w = 1500u32;
+    let true_h = plot_w as f64 * (z1 - z0) / (x1 - x0).max(1e-9);
+    let plot_h = true_h.clamp(240.0, 900.0);
+    let exaggeration = plot_h / true_h;
+    let width = left + plot_w + bar_w + 10;
+    let height = plot_h as u32 + bottom + top_margin;
     let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("t = {t:.3} s   |v| from 0 (blue) to {vmax:.3} m/s (red)"),
-            (super::FONT_FAMILY, 18),
-        )
+    let (main, bar) = root.split_horizontally(left + plot_w + 10);
+    let caption = format!(
+        "t = {:.3} s   horizontal velocity u (colour bar){}   canopy outlined{}",
+        f.t,
+        if (exaggeration - 1.0).abs() > 0.01 {
+            format!("   vertical exaggeration x{exaggeration:.1}")
+        } else {
+            "   true scale".into()
+        },
+        if f.canopies.iter().any(|c| c.drag_top.is_some()) {
+            " (dashed: drag height)"
+        } else {
+            ""
+        }
+    );
+    let mut chart = ChartBuilder::on(&main)
+        .caption(caption, (super::FONT_FAMILY, 18))
         .margin(5)
-        .x_label_area_size(25)
-        .y_label_area_size(40)
+        .x_label_area_size(40)
+        .y_label_area_size(left - 5)
         .build_cartesian_2d(x0..x1, z0..z1)?;
-    chart.configure_mesh().disable_mesh().draw()?;
-    chart.draw_series((0..x.len()).map(|i| {
-        let c = if kind[i] == 1 {
-            let s = ((u[i] * u[i] + w[i] * w[i]).sqrt() / vmax).clamp(0.0, 1.0);
-            RGBColor(
-                (255.0 * s) as u8,
-                (80.0 * (1.0 - (2.0 * s - 1.0).abs())) as u8,
-                (255.0 * (1.0 - s)) as u8,
-            )
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x [m]")
+        .y_desc("z [m]")
+        .label_style((super::FONT_FAMILY, 13))
+        .draw()?;
+    let d = 0.5 * f.dp;
+    chart.draw_series(idx.iter().map(|&i| {
+        let c = if f.kind[i] == 1 {
+            diverging(f.u[i] / umax)
         } else {
             RGBColor(150, 150, 150)
         };
-        let d = 0.5 * dp;
-        Rectangle::new([(x[i] - d, z[i] - d), (x[i] + d, z[i] + d)], c.filled())
+        Rectangle::new(
+            [(f.x[i] - d, f.z[i] - d), (f.x[i] + d, f.z[i] + d)],
+            c.filled(),
+        )
+    }))?;
+    let clip = |p: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        p.iter()
+            .map(|&(x, z)| (x.clamp(x0, x1), z))
+            .collect::<Vec<_>>()
+    };
+    for c in f.canopies {
+        let (Some(first), Some(last)) = (c.top.first(), c.top.last()) else {
+            continue;
+        };
+        if last.0 < x0 || first.0 > x1 {
+            continue;
+        }
+        let mut ring = clip(&c.bed);
+        ring.extend(clip(&c.top).into_iter().rev());
+        if let Some(&p) = ring.first() {
+            ring.push(p);
+        }
+        chart.draw_series(std::iter::once(PathElement::new(
+            ring,
+            ShapeStyle::from(&RGBColor(20, 110, 40)).stroke_width(3),
+        )))?;
+        if let Some(dt) = &c.drag_top {
+            chart.draw_series(DashedLineSeries::new(
+                clip(dt),
+                10,
+                6,
+                ShapeStyle::from(&RGBColor(20, 110, 40)).stroke_width(2),
+            ))?;
+        }
+    }
+    // Colour bar.
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(top_margin as i32 + 5)
+        .margin_bottom(bottom as i32 + 5)
+        .margin_right(10)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..1.0, -umax..umax)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("u [m/s]")
+        .y_label_formatter(&|v| {
+            // No "-0.000" at the centre of the bar.
+            let v = if v.abs() < 5e-4 * umax { 0.0 } else { *v };
+            format!("{v:.3}")
+        })
+        .label_style((super::FONT_FAMILY, 12))
+        .draw()?;
+    let steps = 100;
+    cb.draw_series((0..steps).map(|k| {
+        let a = -umax + 2.0 * umax * k as f64 / steps as f64;
+        let b = -umax + 2.0 * umax * (k + 1) as f64 / steps as f64;
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            diverging(0.5 * (a + b) / umax).filled(),
+        )
     }))?;
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn diverging_scale_is_white_at_zero_and_saturates_symmetrically() {
+        assert_eq!(diverging(0.0), RGBColor(255, 255, 255));
+        let (r, b) = (diverging(1.0), diverging(-1.0));
+        assert!(r.0 > 150 && r.2 < 60, "{r:?}");
+        assert!(b.2 > 150 && b.0 < 60, "{b:?}");
+        assert_eq!(diverging(3.0), diverging(1.0));
+        assert_eq!(diverging(f64::NAN), diverging(0.0));
+        // Monotone fading toward white as |s| decreases.
+        assert!(diverging(0.5).1 > diverging(1.0).1 && diverging(-0.5).1 > diverging(-1.0).1);
+    }
 }

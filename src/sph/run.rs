@@ -271,7 +271,18 @@ impl Outputs<'_> {
                 let p = &sim.p;
                 let kind: Vec<u8> = (0..p.len()).map(|i| u8::from(i >= p.nb)).collect();
                 let path = dir.join(format!("snap_{:05}.png", self.d.next_png));
-                crate::plot::snapshot::draw(&path, t, sim.par.dp, &p.x, &p.z, &p.u, &p.w, &kind)
+                let canopies = canopy_outlines(self.case);
+                let frame = crate::plot::snapshot::Frame {
+                    t,
+                    dp: sim.par.dp,
+                    x: &p.x,
+                    z: &p.z,
+                    u: &p.u,
+                    kind: &kind,
+                    canopies: &canopies,
+                    crop: self.case.output.png_x,
+                };
+                crate::plot::snapshot::draw(&path, &frame)
                     .map_err(|e| RunError::Other(format!("png snapshot: {e}")))?;
                 self.d.next_png += 1;
             }
@@ -454,4 +465,32 @@ fn run_in_pool(case: &Case, out_dir: &Path, opts: &RunOptions) -> Result<RunSumm
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Other(e.to_string()))?;
     std::fs::write(out_dir.join("summary.json"), json).map_err(io_err("summary.json"))?;
     Ok(summary)
+}
+
+/// The canopy outlines of a case's patches for the PNG snapshots: the bed under each patch
+/// (its end points and the bed vertices between them) and the canopy top at the rest height
+/// above it; the drag height too where an effective height differs from it.
+pub fn canopy_outlines(case: &crate::case::Case) -> Vec<crate::plot::snapshot::CanopyOutline> {
+    case.vegetation
+        .iter()
+        .map(|p| {
+            let mut xs = vec![p.x_start];
+            xs.extend(
+                case.flume
+                    .bed
+                    .iter()
+                    .map(|v| v.0)
+                    .filter(|&x| x > p.x_start && x < p.x_end),
+            );
+            xs.push(p.x_end);
+            let line = |dz: f64| -> Vec<(f64, f64)> {
+                xs.iter().map(|&x| (x, case.flume.bed_z(x) + dz)).collect()
+            };
+            crate::plot::snapshot::CanopyOutline {
+                bed: line(0.0),
+                top: line(p.height),
+                drag_top: ((p.drag_height - p.height).abs() > 1e-9).then(|| line(p.drag_height)),
+            }
+        })
+        .collect()
 }

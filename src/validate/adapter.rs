@@ -168,6 +168,44 @@ pub fn stokes2_amplitude(height: f64, period: f64, depth: f64) -> f64 {
     k * a * a / 4.0 * kh.cosh() * (2.0 + (2.0 * kh).cosh()) / kh.sinh().powi(3)
 }
 
+/// The bound (second-order subharmonic) long wave of the assembled case's wavemaker target at
+/// `x`, phase-resolved, at the times `t` [s]: the Schäffer (1996) G⁻ lines of
+/// [`crate::wavemaker::second_order::elevation_lines`] below `f_cut` (same `sub_cutoff` as the
+/// paddle), `Re Σ B_p e^{i2πp Δf t}` on the simulation's clock. It is the steady target, so it is
+/// meaningful after the ramp plus the travel time to `x`. Subtracted from a measured record it
+/// leaves the free (spurious) long wave plus whatever else is below `f_cut` (reflections).
+pub fn bound_long_wave_series(
+    case_toml: &str,
+    x: f64,
+    f_cut: f64,
+    t: &[f64],
+) -> Result<Vec<f64>, String> {
+    use crate::case::wavemaker::Waves;
+    use crate::wavemaker::second_order::{elevation_lines, PairFilter};
+    let case = crate::case::CaseFile::from_toml(case_toml)
+        .map_err(|e| e.to_string())?
+        .validate("bound_long_wave")
+        .map_err(|e| e.to_string())?;
+    let Waves::Irregular(sea) = &case.wavemaker.waves else {
+        return Err("free_long_wave_variance needs irregular waves".into());
+    };
+    let comps = case.wavemaker.components(case.flume.depth);
+    let mut lines = elevation_lines(
+        &comps,
+        x,
+        PairFilter {
+            sub_cutoff: sea.sub_cutoff,
+        },
+    );
+    let df = lines.df;
+    for (p, c) in lines.coef.iter_mut().enumerate() {
+        if p == 0 || p as f64 * df >= f_cut {
+            *c = realfft::num_complex::Complex64::new(0.0, 0.0);
+        }
+    }
+    Ok(t.iter().map(|&t| lines.eval(t)).collect())
+}
+
 /// Variance [m²] of the bound (second-order subharmonic) long wave below the band's `f_min` in
 /// the steady target at `x` of the assembled case's wavemaker: the Schäffer (1996) G⁻ lines of
 /// [`crate::wavemaker::second_order::elevation_lines`] (same `sub_cutoff` as the paddle), a line

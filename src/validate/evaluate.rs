@@ -145,13 +145,24 @@ impl Ctx<'_> {
     fn spectrum(&self, r: &RunResult, gauge: &str) -> Result<crate::analysis::Spectrum, String> {
         let (t0, t1) = self.window(r);
         let (x, fs) = r.record.window(gauge, t0, t1)?;
+        self.spectrum_of(r, &x, fs)
+    }
+
+    /// The Welch spectrum of a series taken over the analysis window of `r`.
+    fn spectrum_of(
+        &self,
+        r: &RunResult,
+        x: &[f64],
+        fs: f64,
+    ) -> Result<crate::analysis::Spectrum, String> {
+        let (t0, t1) = self.window(r);
         let tp = Self::target_period(r)?;
         let seg = self
             .analysis
             .segment
             .unwrap_or_else(|| ((t1 - t0) / 8.0).max(8.0 * tp));
         let n = ((seg * fs).round() as usize).min(x.len());
-        adapter::welch(&x, fs, n)
+        adapter::welch(x, fs, n)
     }
 
     fn height(
@@ -322,6 +333,25 @@ impl Ctx<'_> {
                     adapter::low_freq_m0(&self.spectrum(r, g)?, *f_cut)
                 })
             }
+            Quantity::FreeLongWaveVariance { run, gauge, f_cut } => {
+                let r = self.run(run, row)?;
+                let (t0, t1) = self.window(r);
+                let text = toml::to_string(&r.case).map_err(|e| e.to_string())?;
+                self.mean_over(gauge, |g| {
+                    let (eta, fs) = r.record.window(g, t0, t1)?;
+                    let times: Vec<f64> = r
+                        .record
+                        .time
+                        .iter()
+                        .copied()
+                        .filter(|&t| t >= t0 && t <= t1)
+                        .collect();
+                    let x = gauge_x(&r.case, g).ok_or("gauge x missing")?;
+                    let bound = adapter::bound_long_wave_series(&text, x, *f_cut, &times)?;
+                    let resid: Vec<f64> = eta.iter().zip(&bound).map(|(e, b)| e - b).collect();
+                    adapter::low_freq_m0(&self.spectrum_of(r, &resid, fs)?, *f_cut)
+                })
+            }
             Quantity::Harmonic2 { run, gauge } => {
                 let r = self.run(run, row)?;
                 self.mean_over(gauge, |g| self.harmonic2(r, g))
@@ -486,6 +516,7 @@ pub fn runs_of(q: &Quantity) -> Vec<String> {
         | H13 { run, .. }
         | Kr { run, .. }
         | LowFreqVariance { run, .. }
+        | FreeLongWaveVariance { run, .. }
         | Harmonic2 { run, .. }
         | Harmonic2Spread { run, .. } => vec![run.clone()],
         DecayBeta { run, normalise, .. } | Attenuation { run, normalise, .. } => {

@@ -504,6 +504,9 @@ pub fn label(q: &spec::Quantity) -> String {
         LowFreqVariance { run, gauge, .. } => {
             format!("low-f variance {run}@{}", gauge.names().join("+"))
         }
+        FreeLongWaveVariance { run, gauge, .. } => {
+            format!("free long-wave variance {run}@{}", gauge.names().join("+"))
+        }
         Harmonic2 { run, gauge } => format!("a2 {run}@{}", gauge.names().join("+")),
         Harmonic2Spread { run, .. } => format!("a2 spread {run}"),
         Ratio { num, den } => format!("({}) / ({})", label(num), label(den)),

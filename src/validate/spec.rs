@@ -224,6 +224,14 @@ pub enum Quantity {
         gauge: Gauges,
         f_cut: f64,
     },
+    /// Elevation variance below `f_cut` [m²] of the record minus the phase-resolved bound long
+    /// wave of the wavemaker target at the gauge (Schäffer 1996 G⁻): the free (spurious) long
+    /// wave, plus any reflected long wave.
+    FreeLongWaveVariance {
+        run: String,
+        gauge: Gauges,
+        f_cut: f64,
+    },
     /// Amplitude of the 2f harmonic of a regular wave (period from the run's wavemaker) [m].
     Harmonic2 { run: String, gauge: Gauges },
     /// `(max − min)/mean` of the 2f amplitude over the gauges (beating along the flume).
