@@ -11,6 +11,13 @@ use std::process::ExitCode;
 pub struct Args {
     /// A run folder (gauges.csv + case.toml) or a folder of run folders.
     pub run_dir: PathBuf,
+    /// Heights along the flume from this time on [s] (default: the whole record; `meadow
+    /// validate` uses the case's `analysis.t_start`).
+    #[arg(long)]
+    pub t_start: Option<f64>,
+    /// Heights along the flume up to this time [s].
+    #[arg(long)]
+    pub t_end: Option<f64>,
 }
 
 fn load(dir: &Path) -> anyhow::Result<RunResult> {
@@ -62,7 +69,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             d.display()
         );
     }
-    crate::plot::validation::case_figures(d, &runs).map_err(|e| anyhow::anyhow!("figures: {e}"))?;
+    crate::plot::validation::case_figures(d, &runs, (args.t_start, args.t_end))
+        .map_err(|e| anyhow::anyhow!("figures: {e}"))?;
     println!("redrew figures of {} run(s) in {}", runs.len(), d.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -47,14 +47,18 @@ fn jonswap(hs: f64, tp: f64, gamma: f64, f: &[f64]) -> Vec<f64> {
 
 /// All figures for one case: per run `timeseries.png` and `spectra.png`; for the case
 /// `heights_along_flume.png` (Hrms at every elevation gauge, every run).
-pub fn case_figures(out_root: &Path, runs: &BTreeMap<String, RunResult>) -> Result<(), DynErr> {
+pub fn case_figures(
+    out_root: &Path,
+    runs: &BTreeMap<String, RunResult>,
+    window: (Option<f64>, Option<f64>),
+) -> Result<(), DynErr> {
     crate::plot::init_fonts();
     for (name, r) in runs {
         timeseries(&r.dir.join("timeseries.png"), name, r)?;
         spectra(&r.dir.join("spectra.png"), name, r)?;
     }
     if !runs.is_empty() {
-        heights_along_flume(&out_root.join("heights_along_flume.png"), runs)?;
+        heights_along_flume(&out_root.join("heights_along_flume.png"), runs, window)?;
     }
     Ok(())
 }
@@ -173,8 +177,13 @@ pub fn spectra(path: &Path, name: &str, r: &RunResult) -> Result<(), DynErr> {
     Ok(())
 }
 
-/// Hrms at every elevation gauge against x, one line per run, canopy span(s) shaded.
-pub fn heights_along_flume(path: &Path, runs: &BTreeMap<String, RunResult>) -> Result<(), DynErr> {
+/// Hrms at every elevation gauge against x over the analysis window `[t_start, t_end]` (whole
+/// record where not given), one line per run, canopy span(s) shaded.
+pub fn heights_along_flume(
+    path: &Path,
+    runs: &BTreeMap<String, RunResult>,
+    window: (Option<f64>, Option<f64>),
+) -> Result<(), DynErr> {
     crate::plot::init_fonts();
     let mut lines = Vec::new();
     let (mut xmax, mut hmax): (f64, f64) = (1.0, 0.0);
@@ -183,9 +192,13 @@ pub fn heights_along_flume(path: &Path, runs: &BTreeMap<String, RunResult>) -> R
         let mut pts = Vec::new();
         for g in &r.record.names {
             if let Some(x) = gauge_x(&r.case, g) {
-                let t = &r.record.time;
-                let fs = (t.len().max(2) - 1) as f64 / (t[t.len() - 1] - t[0]);
-                let h = adapter::hrms(&r.record.columns[g], fs).unwrap_or(f64::NAN);
+                let t1 = r.record.time.last().copied().unwrap_or(0.0);
+                let (a, b) = (window.0.unwrap_or(0.0), window.1.unwrap_or(t1).min(t1));
+                let h = r
+                    .record
+                    .window(g, a, b)
+                    .and_then(|(v, fs)| adapter::hrms(&v, fs))
+                    .unwrap_or(f64::NAN);
                 if h.is_finite() {
                     pts.push((x, h));
                     hmax = hmax.max(h);
@@ -208,7 +221,7 @@ pub fn heights_along_flume(path: &Path, runs: &BTreeMap<String, RunResult>) -> R
     root.fill(&WHITE)?;
     let mut ch = ChartBuilder::on(&root)
         .caption(
-            "Hrms along the flume (shaded: canopy)",
+            "Hrms along the flume over the analysis window (shaded: canopy)",
             (crate::plot::FONT_FAMILY, 18),
         )
         .margin(10)
@@ -232,6 +245,83 @@ pub fn heights_along_flume(path: &Path, runs: &BTreeMap<String, RunResult>) -> R
         ch.draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour(i).filled())))?;
     }
     ch.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// A decay fit: the points `(x, H)` it used, the fitted hyperbola `H0/(1 + β(x − x0))` and,
+/// if given, the closed-form one with `β_ref` (same H0, x0: the first point), canopy shaded.
+pub fn decay_figure(
+    path: &Path,
+    title: &str,
+    x: &[f64],
+    h: &[f64],
+    beta: f64,
+    reference: Option<(f64, &str)>,
+    spans: &[(f64, f64)],
+) -> Result<(), DynErr> {
+    crate::plot::init_fonts();
+    if x.is_empty() {
+        return Ok(());
+    }
+    let (x0, h0) = (x[0], h[0]);
+    let xmin = x.iter().cloned().fold(f64::MAX, f64::min);
+    let xmax = x.iter().cloned().fold(f64::MIN, f64::max);
+    let pad = 0.08 * (xmax - xmin).max(1e-3);
+    let (a, b) = (xmin - pad, xmax + pad);
+    let hmax = h.iter().cloned().fold(0.0, f64::max) * 1.12;
+    let hmin = h.iter().cloned().fold(f64::MAX, f64::min) * 0.85;
+    let root = BitMapBackend::new(path, (1000, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut ch = ChartBuilder::on(&root)
+        .caption(title, (crate::plot::FONT_FAMILY, 17))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .build_cartesian_2d(a..b, hmin..hmax)?;
+    ch.configure_mesh()
+        .x_desc("x from paddle [m]")
+        .y_desc("wave height used by the fit [m]")
+        .draw()?;
+    for &(s0, s1) in spans {
+        ch.draw_series(std::iter::once(Rectangle::new(
+            [(s0.max(a), hmin), (s1.min(b), hmax)],
+            RGBColor(120, 200, 120).mix(0.15).filled(),
+        )))?;
+    }
+    let curve = |bt: f64| -> Vec<(f64, f64)> {
+        (0..=200)
+            .map(|i| {
+                let xx = x0 + (xmax - x0) * i as f64 / 200.0;
+                (xx, h0 / (1.0 + bt * (xx - x0)))
+            })
+            .collect()
+    };
+    ch.draw_series(LineSeries::new(curve(beta), colour(0).stroke_width(2)))?
+        .label(format!("fit to meadow, beta = {beta:.4} /m"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(0)));
+    if let Some((br, name)) = reference {
+        ch.draw_series(DashedLineSeries::new(
+            curve(br),
+            8,
+            5,
+            BLACK.stroke_width(2),
+        ))?
+        .label(format!("{name}, beta = {br:.4} /m"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
+    }
+    ch.draw_series(
+        x.iter()
+            .zip(h)
+            .map(|(&xx, &hh)| Circle::new((xx, hh), 5, colour(0).filled())),
+    )?
+    .label("meadow heights the fit used")
+    .legend(|(x, y)| Circle::new((x + 7, y), 4, colour(0).filled()));
+    ch.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()?;

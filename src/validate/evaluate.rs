@@ -243,6 +243,45 @@ impl Ctx<'_> {
         Ok(s / names.len() as f64)
     }
 
+    /// The `(x, H)` points a `decay_beta` quantity fits: each gauge's height, divided by the same
+    /// gauge's height in the `normalise` run and multiplied by that run's first-gauge height.
+    pub fn decay_points(
+        &self,
+        q: &Quantity,
+        row: &Option<String>,
+    ) -> Result<(Vec<f64>, Vec<f64>), String> {
+        let Quantity::DecayBeta {
+            run,
+            gauges,
+            normalise,
+            height,
+        } = q
+        else {
+            return Err("decay_points needs a decay_beta quantity".into());
+        };
+        let r = self.run(run, row)?;
+        let mut xs = Vec::new();
+        let mut hs = Vec::new();
+        for g in gauges {
+            xs.push(gauge_x(&r.case, g).ok_or_else(|| format!("gauge `{g}` has no x"))?);
+            let mut h = self.height(*height, run, g, row)?;
+            if let Some(n) = normalise {
+                h /= self.height(*height, n, g, row)?;
+            }
+            hs.push(h);
+        }
+        if let Some(n) = normalise {
+            let h0n = self.height(*height, n, &gauges[0], row)?;
+            hs.iter_mut().for_each(|h| *h *= h0n);
+        }
+        Ok((xs, hs))
+    }
+
+    /// The analysis window `[t0, t1]` of a run [s].
+    pub fn window_of(&self, r: &RunResult) -> (f64, f64) {
+        self.window(r)
+    }
+
     /// Whether every run `q` needs was attempted for `row` in this tier.
     pub fn applicable(&self, q: &Quantity, row: &Option<String>) -> bool {
         runs_of(q)
@@ -289,27 +328,8 @@ impl Ctx<'_> {
                 let depth = get_f64(&r.case, "flume.depth").ok_or("flume.depth missing")?;
                 adapter::reflection_goda_suzuki(&e1, &e2, x1, x2, depth, fs, lo, hi)
             }
-            Quantity::DecayBeta {
-                run,
-                gauges,
-                normalise,
-                height,
-            } => {
-                let r = self.run(run, row)?;
-                let mut xs = Vec::new();
-                let mut hs = Vec::new();
-                for g in gauges {
-                    xs.push(gauge_x(&r.case, g).ok_or_else(|| format!("gauge `{g}` has no x"))?);
-                    let mut h = self.height(*height, run, g, row)?;
-                    if let Some(n) = normalise {
-                        h /= self.height(*height, n, g, row)?;
-                    }
-                    hs.push(h);
-                }
-                if let Some(n) = normalise {
-                    let h0n = self.height(*height, n, &gauges[0], row)?;
-                    hs.iter_mut().for_each(|h| *h *= h0n);
-                }
+            Quantity::DecayBeta { .. } => {
+                let (xs, hs) = self.decay_points(q, row)?;
                 adapter::decay_beta(&xs, &hs)
             }
             Quantity::Attenuation {

@@ -460,6 +460,7 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
                 checks.push(evaluate_check(&ctx, c, tol, &None, &Vars::new()));
             }
         }
+        decay_figures(&ctx, &spec, tier, &out_root);
     }
     for f in &failures {
         checks.push(CheckResult {
@@ -481,10 +482,83 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
         checks,
         run_seconds,
     };
-    if let Err(e) = crate::plot::validation::case_figures(&out_root, &results) {
+    if let Err(e) = crate::plot::validation::case_figures(
+        &out_root,
+        &results,
+        (analysis.t_start, analysis.t_end),
+    ) {
         eprintln!("validate {}: figures: {e}", report.name);
     }
     Ok(report)
+}
+
+/// `decay_<run>.png` for every `decay_beta` check of a case without a series: the fitted points,
+/// the fitted hyperbola and the closed-form one (a `theory` reference), canopy shaded.
+fn decay_figures(ctx: &Ctx, spec: &spec::CaseSpec, tier: &str, out_root: &Path) {
+    if spec.series.is_some() {
+        return;
+    }
+    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+    for c in &spec.checks {
+        if !c.tolerance.contains_key(tier) || !ctx.applicable(&c.quantity, &None) {
+            continue;
+        }
+        let spec::Quantity::DecayBeta { run, .. } = &c.quantity else {
+            continue;
+        };
+        let Ok((xs, hs)) = ctx.decay_points(&c.quantity, &None) else {
+            continue;
+        };
+        let Ok(beta) = ctx.quantity(&c.quantity, &None) else {
+            continue;
+        };
+        let theory = match &c.reference {
+            Some(r @ spec::Reference::Theory { theory }) => {
+                let name = match theory {
+                    spec::Theory::Dalrymple { .. } => "Dalrymple et al. (1984)",
+                    spec::Theory::MendezLosada { .. } => "Mendez & Losada (2004)",
+                    _ => "theory",
+                };
+                ctx.reference(r, &None, &Vars::new())
+                    .ok()
+                    .map(|b| (b, name.to_string()))
+            }
+            _ => None,
+        };
+        let spans: Vec<(f64, f64)> = ctx
+            .runs
+            .get(run)
+            .map(|r| {
+                (0..8)
+                    .filter_map(|i| {
+                        Some((
+                            assemble::get_f64(&r.case, &format!("vegetation.{i}.x_start"))?,
+                            assemble::get_f64(&r.case, &format!("vegetation.{i}.x_end"))?,
+                        ))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let n = seen.entry(run.clone()).or_insert(0);
+        *n += 1;
+        let path = if *n == 1 {
+            out_root.join(format!("decay_{run}.png"))
+        } else {
+            out_root.join(format!("decay_{run}_{n}.png"))
+        };
+        let title = c.label.clone().unwrap_or_else(|| label(&c.quantity));
+        if let Err(e) = crate::plot::validation::decay_figure(
+            &path,
+            &title,
+            &xs,
+            &hs,
+            beta,
+            theory.as_ref().map(|(b, n)| (*b, n.as_str())),
+            &spans,
+        ) {
+            eprintln!("validate: {}: {e}", path.display());
+        }
+    }
 }
 
 /// A short label for a quantity.
