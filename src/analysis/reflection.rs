@@ -105,6 +105,12 @@ fn check_positions(x: &[f64]) -> Result<Method, AnalysisError> {
         3 => Method::MansardFunke,
         n => return Err(AnalysisError::GaugeCount { n }),
     };
+    check_distinct(x)?;
+    Ok(method)
+}
+
+/// Gauge positions finite and pairwise distinct.
+fn check_distinct(x: &[f64]) -> Result<(), AnalysisError> {
     for i in 0..x.len() {
         for j in i + 1..x.len() {
             let scale = x[i].abs().max(x[j].abs()).max(1.0);
@@ -118,7 +124,30 @@ fn check_positions(x: &[f64]) -> Result<Method, AnalysisError> {
             }
         }
     }
-    Ok(method)
+    Ok(())
+}
+
+/// One record per gauge, all of the same length and finite; returns the length.
+fn check_records(eta: &[&[f64]], gauges: usize) -> Result<usize, AnalysisError> {
+    if eta.len() != gauges {
+        return Err(AnalysisError::LengthMismatch {
+            what: "gauge records".into(),
+            got: eta.len(),
+            expected: gauges,
+        });
+    }
+    let n = eta[0].len();
+    for (p, e) in eta.iter().enumerate() {
+        if e.len() != n {
+            return Err(AnalysisError::LengthMismatch {
+                what: format!("gauge {p} record"),
+                got: e.len(),
+                expected: n,
+            });
+        }
+        check_finite(&format!("gauge {p}"), e)?;
+    }
+    Ok(n)
 }
 
 /// Separate the incident and reflected waves recorded by gauges `eta[p]` at positions `x[p]` [m]
@@ -141,24 +170,7 @@ pub fn separate(
     }
     check_sampling("dt", dt)?;
     let method = check_positions(x)?;
-    if eta.len() != x.len() {
-        return Err(AnalysisError::LengthMismatch {
-            what: "gauge records".into(),
-            got: eta.len(),
-            expected: x.len(),
-        });
-    }
-    let n = eta[0].len();
-    for (p, e) in eta.iter().enumerate() {
-        if e.len() != n {
-            return Err(AnalysisError::LengthMismatch {
-                what: format!("gauge {p} record"),
-                got: e.len(),
-                expected: n,
-            });
-        }
-        check_finite(&format!("gauge {p}"), e)?;
-    }
+    let n = check_records(eta, x.len())?;
     if n < 4 {
         return Err(AnalysisError::TooShort {
             len: n,
@@ -298,37 +310,8 @@ pub fn separate_regular(
     if x.len() < 2 {
         return Err(AnalysisError::GaugeCount { n: x.len() });
     }
-    for i in 0..x.len() {
-        for j in i + 1..x.len() {
-            let scale = x[i].abs().max(x[j].abs()).max(1.0);
-            if !x[i].is_finite() || !x[j].is_finite() || (x[i] - x[j]).abs() <= 1e-12 * scale {
-                return Err(AnalysisError::CoincidingGauges {
-                    i,
-                    j,
-                    xi: x[i],
-                    xj: x[j],
-                });
-            }
-        }
-    }
-    if eta.len() != x.len() {
-        return Err(AnalysisError::LengthMismatch {
-            what: "gauge records".into(),
-            got: eta.len(),
-            expected: x.len(),
-        });
-    }
-    let len = eta[0].len();
-    for (p, e) in eta.iter().enumerate() {
-        if e.len() != len {
-            return Err(AnalysisError::LengthMismatch {
-                what: format!("gauge {p} record"),
-                got: e.len(),
-                expected: len,
-            });
-        }
-        check_finite(&format!("gauge {p}"), e)?;
-    }
+    check_distinct(x)?;
+    let len = check_records(eta, x.len())?;
     let periods = (len as f64 * dt / period).floor();
     let n = ((periods * period / dt).round() as usize).min(len);
     if periods < 1.0 || n < 4 {

@@ -168,6 +168,32 @@ pub fn stokes2_amplitude(height: f64, period: f64, depth: f64) -> f64 {
     k * a * a / 4.0 * kh.cosh() * (2.0 + (2.0 * kh).cosh()) / kh.sinh().powi(3)
 }
 
+/// The bound second-order elevation lines of the assembled case's wavemaker target at `x`
+/// (Schäffer 1996, [`crate::wavemaker::second_order::elevation_lines`], the paddle's
+/// `sub_cutoff`) and the wavemaker's `f_min`; an error for regular waves.
+fn bound_lines(case_toml: &str, x: f64) -> Result<(crate::wavemaker::synth::Lines, f64), String> {
+    use crate::case::wavemaker::Waves;
+    use crate::wavemaker::second_order::{elevation_lines, PairFilter};
+    let case = crate::case::CaseFile::from_toml(case_toml)
+        .map_err(|e| e.to_string())?
+        .validate("bound_long_wave")
+        .map_err(|e| e.to_string())?;
+    let Waves::Irregular(sea) = &case.wavemaker.waves else {
+        return Err(
+            "the bound long wave needs irregular waves (wavemaker.kind = \"irregular\")".into(),
+        );
+    };
+    let comps = case.wavemaker.components(case.flume.depth);
+    let lines = elevation_lines(
+        &comps,
+        x,
+        PairFilter {
+            sub_cutoff: sea.sub_cutoff,
+        },
+    );
+    Ok((lines, sea.f_min))
+}
+
 /// The bound (second-order subharmonic) long wave of the assembled case's wavemaker target at
 /// `x`, phase-resolved, at the times `t` [s]: the Schäffer (1996) G⁻ lines of
 /// [`crate::wavemaker::second_order::elevation_lines`] below `f_cut` (same `sub_cutoff` as the
@@ -180,23 +206,7 @@ pub fn bound_long_wave_series(
     f_cut: f64,
     t: &[f64],
 ) -> Result<Vec<f64>, String> {
-    use crate::case::wavemaker::Waves;
-    use crate::wavemaker::second_order::{elevation_lines, PairFilter};
-    let case = crate::case::CaseFile::from_toml(case_toml)
-        .map_err(|e| e.to_string())?
-        .validate("bound_long_wave")
-        .map_err(|e| e.to_string())?;
-    let Waves::Irregular(sea) = &case.wavemaker.waves else {
-        return Err("free_long_wave_variance needs irregular waves".into());
-    };
-    let comps = case.wavemaker.components(case.flume.depth);
-    let mut lines = elevation_lines(
-        &comps,
-        x,
-        PairFilter {
-            sub_cutoff: sea.sub_cutoff,
-        },
-    );
+    let (mut lines, _) = bound_lines(case_toml, x)?;
     let df = lines.df;
     for (p, c) in lines.coef.iter_mut().enumerate() {
         if p == 0 || p as f64 * df >= f_cut {
@@ -212,29 +222,13 @@ pub fn bound_long_wave_series(
 /// `Re B e^{iωt}` contributing `|B|²/2`. The target is periodic with the repeat period, so this is
 /// the variance over any whole repeat period (the measured record should span one).
 pub fn bound_long_wave_variance(case_toml: &str, x: f64) -> Result<f64, String> {
-    use crate::case::wavemaker::Waves;
-    use crate::wavemaker::second_order::{elevation_lines, PairFilter};
-    let case = crate::case::CaseFile::from_toml(case_toml)
-        .map_err(|e| e.to_string())?
-        .validate("bound_long_wave")
-        .map_err(|e| e.to_string())?;
-    let Waves::Irregular(sea) = &case.wavemaker.waves else {
-        return Err("bound_long_wave needs irregular waves (wavemaker.kind = \"jonswap\"…)".into());
-    };
-    let comps = case.wavemaker.components(case.flume.depth);
-    let lines = elevation_lines(
-        &comps,
-        x,
-        PairFilter {
-            sub_cutoff: sea.sub_cutoff,
-        },
-    );
+    let (lines, f_min) = bound_lines(case_toml, x)?;
     Ok(lines
         .coef
         .iter()
         .enumerate()
         .skip(1)
-        .filter(|(p, _)| (*p as f64) * lines.df < sea.f_min)
+        .filter(|(p, _)| (*p as f64) * lines.df < f_min)
         .map(|(_, b)| 0.5 * b.norm_sqr())
         .sum())
 }
