@@ -69,7 +69,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             d.display()
         );
     }
-    crate::plot::validation::case_figures(d, &runs, (args.t_start, args.t_end))
+    crate::plot::validation::case_figures(d, &runs, (args.t_start, args.t_end), &[])
         .map_err(|e| anyhow::anyhow!("figures: {e}"))?;
     println!("redrew figures of {} run(s) in {}", runs.len(), d.display());
     Ok(ExitCode::SUCCESS)

@@ -51,6 +51,7 @@ pub fn case_figures(
     out_root: &Path,
     runs: &BTreeMap<String, RunResult>,
     window: (Option<f64>, Option<f64>),
+    references: &[(String, f64, f64)],
 ) -> Result<(), DynErr> {
     crate::plot::init_fonts();
     for (name, r) in runs {
@@ -58,7 +59,12 @@ pub fn case_figures(
         spectra(&r.dir.join("spectra.png"), name, r)?;
     }
     if !runs.is_empty() {
-        heights_along_flume(&out_root.join("heights_along_flume.png"), runs, window)?;
+        heights_along_flume(
+            &out_root.join("heights_along_flume.png"),
+            runs,
+            window,
+            references,
+        )?;
     }
     Ok(())
 }
@@ -178,11 +184,13 @@ pub fn spectra(path: &Path, name: &str, r: &RunResult) -> Result<(), DynErr> {
 }
 
 /// Hrms at every elevation gauge against x over the analysis window `[t_start, t_end]` (whole
-/// record where not given), one line per run, canopy span(s) shaded.
+/// record where not given), one line per run, canopy span(s) shaded; `references` `(run, x, H)`
+/// drawn as crosses in the run's colour (the checks' reference values, e.g. lab profiles).
 pub fn heights_along_flume(
     path: &Path,
     runs: &BTreeMap<String, RunResult>,
     window: (Option<f64>, Option<f64>),
+    references: &[(String, f64, f64)],
 ) -> Result<(), DynErr> {
     crate::plot::init_fonts();
     let mut lines = Vec::new();
@@ -243,6 +251,19 @@ pub fn heights_along_flume(
             .label(name.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(i)));
         ch.draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour(i).filled())))?;
+        let refs: Vec<(f64, f64)> = references
+            .iter()
+            .filter(|r| &r.0 == name)
+            .map(|r| (r.1, r.2))
+            .collect();
+        if !refs.is_empty() {
+            ch.draw_series(
+                refs.iter()
+                    .map(|p| Cross::new(*p, 7, colour(i).stroke_width(3))),
+            )?
+            .label(format!("{name}: reference"))
+            .legend(move |(x, y)| Cross::new((x + 7, y), 5, colour(i).stroke_width(2)));
+        }
     }
     ch.configure_series_labels()
         .background_style(WHITE.mix(0.8))

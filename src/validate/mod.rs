@@ -436,6 +436,7 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
     }
     let status = if failures.is_empty() { "ok" } else { "failed" };
     let mut checks = Vec::new();
+    let ref_points;
     {
         let ctx = Ctx {
             runs: &results,
@@ -461,6 +462,7 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
             }
         }
         decay_figures(&ctx, &spec, tier, &out_root);
+        ref_points = reference_heights(&ctx, &spec, tier, &rows_done);
     }
     for f in &failures {
         checks.push(CheckResult {
@@ -486,10 +488,51 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
         &out_root,
         &results,
         (analysis.t_start, analysis.t_end),
+        &ref_points,
     ) {
         eprintln!("validate {}: figures: {e}", report.name);
     }
     Ok(report)
+}
+
+/// The reference points of the heights-along-the-flume figure: every check of this tier whose
+/// quantity is the zero-crossing Hrms at one gauge (the figure's measure) and whose reference is
+/// a number, as `(expanded run, gauge x, reference Hrms)`.
+fn reference_heights(
+    ctx: &Ctx,
+    spec: &spec::CaseSpec,
+    tier: &str,
+    rows: &[(Option<String>, Vars)],
+) -> Vec<(String, f64, f64)> {
+    let mut out = Vec::new();
+    for c in &spec.checks {
+        let (Some(_), Some(rf)) = (c.tolerance.get(tier), &c.reference) else {
+            continue;
+        };
+        let spec::Quantity::Hrms {
+            run,
+            gauge: spec::Gauges::One(g),
+        } = &c.quantity
+        else {
+            continue;
+        };
+        let per_row = c.per_row.unwrap_or(spec.series.is_some());
+        let none = [(None, Vars::new())];
+        for (key, vars) in if per_row { rows } else { &none[..] } {
+            if !ctx.applicable(&c.quantity, key) {
+                continue;
+            }
+            let rn = evaluate::run_name(run, key);
+            let Some(r) = ctx.runs.get(&rn) else {
+                continue;
+            };
+            if let (Some(x), Ok(v)) = (assemble::gauge_x(&r.case, g), ctx.reference(rf, key, vars))
+            {
+                out.push((rn, x, v));
+            }
+        }
+    }
+    out
 }
 
 /// `decay_<run>.png` for every `decay_beta` check of a case without a series: the fitted points,
