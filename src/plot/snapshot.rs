@@ -103,12 +103,17 @@ pub fn draw(path: &Path, f: &Frame) -> anyhow::Result<()> {
     root.fill(&WHITE)?;
     let (main, bar) = root.split_horizontally(left + plot_w + 10);
     let caption = format!(
-        "t = {:.3} s   horizontal velocity u (colour bar){}   canopy outlined{}",
+        "t = {:.3} s   horizontal velocity u (colour bar){}{}{}",
         f.t,
         if (exaggeration - 1.0).abs() > 0.01 {
             format!("   vertical exaggeration x{exaggeration:.1}")
         } else {
             "   true scale".into()
+        },
+        if f.canopies.is_empty() {
+            ""
+        } else {
+            "   canopy outlined"
         },
         if f.canopies.iter().any(|c| c.drag_top.is_some()) {
             " (dashed: drag height)"
