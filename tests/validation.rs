@@ -666,6 +666,8 @@ source = "closed form 2a"
             write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
             if run != "changed" {
                 std::fs::write(out.join("summary.json"), "{}").unwrap();
+                std::fs::create_dir_all(out.join("png")).unwrap();
+                std::fs::write(out.join("png/snap_00000.png"), "x").unwrap();
             }
             Ok(())
         };
@@ -679,12 +681,16 @@ source = "closed form 2a"
     let second = validate::run_case_dir(&dir, &o).unwrap();
     assert_eq!(*calls.lock().unwrap(), ["changed"]);
     assert_eq!(second.checks[0].value, first.checks[0].value);
-    // Reusing into a different reports folder copies the record over.
+    // Reusing into a different reports folder copies the run folder over, snapshots included.
     o.reports = tmp.path().join("elsewhere");
     calls.lock().unwrap().clear();
     let third = validate::run_case_dir(&dir, &o).unwrap();
     assert_eq!(*calls.lock().unwrap(), ["changed"]);
     assert!(tmp.path().join("elsewhere/reuse/same/gauges.csv").is_file());
+    assert!(tmp
+        .path()
+        .join("elsewhere/reuse/same/png/snap_00000.png")
+        .is_file());
     assert_eq!(third.checks[0].value, first.checks[0].value);
     // A changed case is not reused.
     write_case(

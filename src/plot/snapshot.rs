@@ -46,23 +46,15 @@ pub fn diverging(s: f64) -> RGBColor {
     } else {
         0.0
     };
-    let (full, fade) = (1.0, 1.0 - s.abs());
-    let ch = |v: f64| (255.0 * v).round() as u8;
-    if s >= 0.0 {
-        // white → (200, 20, 30)
-        RGBColor(
-            ch(fade + (1.0 - fade) * 0.78 * full),
-            ch(fade + (1.0 - fade) * 0.08),
-            ch(fade + (1.0 - fade) * 0.12),
-        )
+    // Blend white with the end colour by |s|: red (200, 20, 30) above 0, blue (25, 60, 200) below.
+    let end = if s >= 0.0 {
+        [0.78, 0.08, 0.12]
     } else {
-        // white → (25, 60, 200)
-        RGBColor(
-            ch(fade + (1.0 - fade) * 0.10),
-            ch(fade + (1.0 - fade) * 0.24),
-            ch(fade + (1.0 - fade) * 0.78 * full),
-        )
-    }
+        [0.10, 0.24, 0.78]
+    };
+    let m = s.abs();
+    let ch = |e: f64| (255.0 * (1.0 - m + m * e)).round() as u8;
+    RGBColor(ch(end[0]), ch(end[1]), ch(end[2]))
 }
 
 /// Draw `f` to `path`.

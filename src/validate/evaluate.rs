@@ -277,11 +277,6 @@ impl Ctx<'_> {
         Ok((xs, hs))
     }
 
-    /// The analysis window `[t0, t1]` of a run [s].
-    pub fn window_of(&self, r: &RunResult) -> (f64, f64) {
-        self.window(r)
-    }
-
     /// Whether every run `q` needs was attempted for `row` in this tier.
     pub fn applicable(&self, q: &Quantity, row: &Option<String>) -> bool {
         runs_of(q)

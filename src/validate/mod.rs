@@ -242,15 +242,20 @@ fn reusable(dir: &Path, text: &str) -> bool {
         && dir.join("summary.json").is_file()
 }
 
-/// Copy a finished run's files (those the evaluation reads, and its figures) from `from` to `to`.
+/// Copy a finished run's folder (what the evaluation reads, its figures and snapshot folders)
+/// from `from` to `to`.
 fn copy_run(from: &Path, to: &Path) -> std::io::Result<()> {
     if from.canonicalize().ok() == to.canonicalize().ok() {
         return Ok(());
     }
+    std::fs::create_dir_all(to)?;
     for e in std::fs::read_dir(from)? {
         let e = e?;
-        if e.file_type()?.is_file() {
+        let ty = e.file_type()?;
+        if ty.is_file() {
             std::fs::copy(e.path(), to.join(e.file_name()))?;
+        } else if ty.is_dir() {
+            copy_run(&e.path(), &to.join(e.file_name()))?;
         }
     }
     Ok(())
