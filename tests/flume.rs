@@ -1,7 +1,7 @@
 //! The SPH flume: kernel and EOS identities, neighbour search against the naive oracle, the
 //! hydrostatic tank, the Martin & Moyce (1952) dam break, 1 vs 2 threads bitwise, resume equal to
 //! an uninterrupted run, stop conditions and case-file errors; regular waves (long, `#[ignore]`).
-use meadow::case::flume::{Flume, Numerics};
+use meadow::case::flume::{BoundaryModel, Flume, Numerics, Slip};
 use meadow::case::CaseFile;
 use meadow::sph::integrator::Simulation;
 use meadow::sph::kernel::Wendland;
@@ -74,16 +74,14 @@ fn neighbour_search_equals_naive_oracle() {
 }
 
 /// Hydrostatic tank at rest, depth/dp = 20 (0.5 m deep, dp = 0.025 m, 0.5 m long), after 1.5 s of
-/// settling: the pressure of every fluid particle below the top 3 layers is within 2 % of
-/// ρ0 g (depth − z) (depth measured from the still-water level), velocities are below 2 % of
-/// √(g h), and the fluid mass is exactly conserved.
-#[test]
-fn hydrostatic_tank_settles_to_rho_g_z() {
+/// settling with the numerics `num`: the pressure of every fluid particle below the top 3 layers
+/// is within 2 % of ρ0 g (depth − z) (depth measured from the still-water level), velocities are
+/// below 2 % of √(g h), and the fluid mass is exactly conserved.
+fn hydrostatic(num: &Numerics, layers: usize) {
     let depth = 0.5;
     let dp = depth / 20.0;
     let f = tank(0.5, depth, 0.7);
-    let num = Numerics::default();
-    let mut sim = Simulation::new(&f, dp, 3, &num, FluidRegion::BelowSwl, None, 0.0);
+    let mut sim = Simulation::new(&f, dp, layers, num, FluidRegion::BelowSwl, None, 0.0);
     let m0 = sim.fluid_mass();
     let nf0 = sim.p.nf();
     while sim.clock.t < 1.5 {
@@ -105,6 +103,35 @@ fn hydrostatic_tank_settles_to_rho_g_z() {
     assert!(vmax < 0.02 * (G * depth).sqrt(), "vmax {vmax}");
     assert_eq!(sim.p.nf(), nf0);
     assert_eq!(sim.fluid_mass(), m0);
+}
+
+/// The default numerics (the mDBC free-slip walls).
+#[test]
+fn hydrostatic_tank_settles_to_rho_g_z() {
+    let num = Numerics::default();
+    hydrostatic(&num, num.default_boundary_layers());
+}
+
+/// The original dynamic boundary (DBC, density by continuity clamped at ρ0), 3 layers.
+#[test]
+fn hydrostatic_tank_settles_with_dynamic_boundaries() {
+    let num = Numerics {
+        boundary: BoundaryModel::Dbc,
+        slip: Slip::NoSlip,
+        ..Numerics::default()
+    };
+    hydrostatic(&num, 3);
+}
+
+/// mDBC with a no-slip wall.
+#[test]
+fn hydrostatic_tank_settles_with_mdbc_no_slip() {
+    let num = Numerics {
+        boundary: BoundaryModel::Mdbc,
+        slip: Slip::NoSlip,
+        ..Numerics::default()
+    };
+    hydrostatic(&num, num.default_boundary_layers());
 }
 
 /// Martin & Moyce (1952) dam break: a column L wide and 2L high (L = 0.146 m as Koshizuka & Oka

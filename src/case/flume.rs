@@ -223,8 +223,8 @@ impl FlumeFile {
 pub struct ParticlesFile {
     /// Initial particle spacing [m] (default depth / 20).
     pub dp: Option<f64>,
-    /// Layers of boundary particles in bed, walls and piston (default 3: enough to fill the
-    /// kernel support 2h = 2.83 dp at coefh = 1).
+    /// Layers of boundary particles in bed, walls and piston (default: enough to fill the
+    /// kernel support 2h, [`Numerics::default_boundary_layers`]).
     pub boundary_layers: Option<usize>,
 }
 
@@ -239,7 +239,7 @@ pub struct Particles {
 
 impl ParticlesFile {
     /// Check the resolution against the flume.
-    pub fn validate(&self, flume: &Flume) -> Result<Particles, CaseError> {
+    pub fn validate(&self, flume: &Flume, num: &Numerics) -> Result<Particles, CaseError> {
         let dp = self.dp.unwrap_or(flume.depth / 20.0);
         let dp = check_range(
             "particles.dp",
@@ -248,7 +248,9 @@ impl ParticlesFile {
             flume.depth / 4.0,
             "m (depth/2000 … depth/4)",
         )?;
-        let layers = self.boundary_layers.unwrap_or(3);
+        let layers = self
+            .boundary_layers
+            .unwrap_or_else(|| num.default_boundary_layers());
         if !(1..=8).contains(&layers) {
             return Err(CaseError::new(
                 "particles.boundary_layers",
@@ -281,6 +283,30 @@ pub enum Diffusion {
     Molteni,
     /// Fourtakas et al. (2019) (hydrostatic part subtracted; DualSPHysics' "DDT2").
     Fourtakas,
+    /// Antuono et al. (2010) (the linear part of the density field subtracted through
+    /// renormalised density gradients: consistent at the free surface).
+    Antuono,
+}
+
+/// The wall model of bed, piston and end wall ([`crate::sph::boundary`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BoundaryModel {
+    /// Dynamic boundary particles (Crespo et al. 2007): density by continuity, clamped at ρ0.
+    Dbc,
+    /// Modified dynamic boundary (English et al. 2022): density extrapolated from the fluid at
+    /// each particle's mirror image across the wall.
+    Mdbc,
+}
+
+/// The tangential condition at the walls (with `boundary = "mdbc"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Slip {
+    /// The viscous term sees the wall's velocity (the fluid is sheared against the wall).
+    NoSlip,
+    /// The viscous term sees the fluid's mirrored velocity (no shear at the wall).
+    FreeSlip,
 }
 
 /// `[numerics]` as written (all optional).
@@ -320,6 +346,12 @@ pub struct NumericsFile {
     pub delta: Option<f64>,
     /// Reference density ρ0 [kg/m³] (default 1000).
     pub rho0: Option<f64>,
+    /// Wall model: `dbc` or `mdbc`.
+    pub boundary: Option<BoundaryModel>,
+    /// Wall slip with `mdbc`: `no-slip` or `free-slip`.
+    pub slip: Option<Slip>,
+    /// Kernel-gradient correction (CCSPH) with this minimum determinant (none if absent).
+    pub ccsph_min_det: Option<f64>,
 }
 
 /// Validated numerical parameters.
@@ -339,6 +371,21 @@ pub struct Numerics {
     pub delta: f64,
     /// ρ0.
     pub rho0: f64,
+    /// Wall model.
+    pub boundary: BoundaryModel,
+    /// Wall slip.
+    pub slip: Slip,
+    /// CCSPH minimum determinant (None: no correction).
+    pub ccsph_min_det: Option<f64>,
+}
+
+impl Numerics {
+    /// The boundary layers that fill the kernel support 2h = 2√2 coefh dp beyond the wall
+    /// (DualSPHysics' guidance: a boundary at least 2h thick), so that a fluid particle at the
+    /// wall sees a full support: 5 layers at coefh 1.5, 6 at coefh 2.
+    pub fn default_boundary_layers(&self) -> usize {
+        (2.0 * std::f64::consts::SQRT_2 * self.coefh - 1e-9).ceil() as usize
+    }
 }
 
 impl Default for Numerics {
@@ -353,7 +400,7 @@ impl NumericsFile {
     /// Check the numerical parameters.
     pub fn validate(&self) -> Result<Numerics, CaseError> {
         Ok(Numerics {
-            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.5), 0.5, 2.0, "")?,
+            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.5), 0.5, 3.0, "")?,
             coefsound: check_range(
                 "numerics.coefsound",
                 self.coefsound.unwrap_or(20.0),
@@ -378,6 +425,22 @@ impl NumericsFile {
                 1.0e5,
                 "kg/m³",
             )?,
+            ccsph_min_det: self
+                .ccsph_min_det
+                .map(|d| check_range("numerics.ccsph_min_det", d, 0.0, 1.0, ""))
+                .transpose()?,
+            boundary: self.boundary.unwrap_or(BoundaryModel::Dbc),
+            slip: match (self.boundary, self.slip) {
+                (Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::NoSlip),
+                (_, Some(Slip::FreeSlip)) => {
+                    return Err(CaseError::new(
+                        "numerics.slip",
+                        "free-slip",
+                        "needs numerics.boundary = \"mdbc\" (dynamic boundaries are no-slip)",
+                    ))
+                }
+                _ => Slip::NoSlip,
+            },
         })
     }
 }

@@ -173,8 +173,8 @@ impl CaseFile {
     /// Validate every section; `default_name` is used when the file gives no `name`.
     pub fn validate(&self, default_name: &str) -> Result<Case, CaseError> {
         let flume = self.flume.validate()?;
-        let particles = self.particles.validate(&flume)?;
         let numerics = self.numerics.validate()?;
+        let particles = self.particles.validate(&flume, &numerics)?;
         let wavemaker = self
             .wavemaker
             .validate_in(flume.depth, self.base_dir.as_deref())?;

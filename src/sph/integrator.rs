@@ -43,7 +43,7 @@ use super::neighbours::{permute_range, sort_by_cell, Grid};
 use super::particles::{layout, FluidRegion, Particles, PISTON};
 use super::terms;
 use super::vegetation::VegetationDrag;
-use crate::case::flume::{Damping, Diffusion, Flume, Numerics};
+use crate::case::flume::{BoundaryModel, Damping, Diffusion, Flume, Numerics, Slip};
 use crate::wavemaker::paddle::ramp;
 use crate::wavemaker::Paddle;
 use crate::G;
@@ -73,6 +73,12 @@ pub struct Params {
     pub diff_k: f64,
     /// Whether the hydrostatic part is subtracted (Fourtakas).
     pub fourtakas: bool,
+    /// Whether the linear part is subtracted by renormalised gradients (Antuono).
+    pub antuono: bool,
+    /// Kernel-gradient correction of the pressure and continuity terms (CCSPH).
+    pub ccsph: bool,
+    /// Below this determinant of the correction tensor a particle is left uncorrected.
+    pub ccsph_min_det: f64,
     /// ρ0 g / c0²: the hydrostatic density difference per metre of height (see
     /// [`terms::diffusion`]).
     pub rhoh_per_m: f64,
@@ -80,6 +86,10 @@ pub struct Params {
     pub swl: f64,
     /// Accepted density range [kg/m³] (DualSPHysics' RhopOut limits 700–1300 for ρ0 = 1000).
     pub rho_bounds: (f64, f64),
+    /// Wall model.
+    pub boundary: BoundaryModel,
+    /// Wall slip (mDBC).
+    pub slip: Slip,
 }
 
 impl Params {
@@ -103,6 +113,9 @@ impl Params {
             eta2: 0.01 * h * h,
             diff_k,
             fourtakas: num.diffusion == Diffusion::Fourtakas,
+            antuono: num.diffusion == Diffusion::Antuono,
+            ccsph: num.ccsph_min_det.is_some(),
+            ccsph_min_det: num.ccsph_min_det.unwrap_or(0.65),
             rhoh_per_m: if num.diffusion == Diffusion::Fourtakas {
                 num.rho0 * G / (c0 * c0)
             } else {
@@ -110,6 +123,8 @@ impl Params {
             },
             swl: depth,
             rho_bounds: (0.7 * num.rho0, 1.3 * num.rho0),
+            boundary: num.boundary,
+            slip: num.slip,
         }
     }
 
@@ -245,6 +260,14 @@ pub struct Simulation {
     // Per-particle pressure and inverse density.
     pres: Vec<f64>,
     inv_rho: Vec<f64>,
+    // The boundary velocity the viscous term sees (the wall's, or free-slip mirrored).
+    vu: Vec<f64>,
+    vw: Vec<f64>,
+    ghost_out: Vec<(f64, f64, f64)>,
+    // Renormalised density gradients of the fluid (Antuono diffusion).
+    grad: Vec<(f64, f64)>,
+    // Kernel-gradient correction tensors of the fluid (CCSPH), (xx, xz, zz).
+    kgc: Vec<[f64; 3]>,
     // Forces.
     fout: Vec<FluidOut>,
     bdrho: Vec<f64>,
@@ -311,6 +334,11 @@ impl Simulation {
             rho0: vec![0.0; n],
             pres: vec![0.0; n],
             inv_rho: vec![0.0; n],
+            vu: Vec::new(),
+            vw: Vec::new(),
+            ghost_out: Vec::new(),
+            grad: Vec::new(),
+            kgc: Vec::new(),
             fout: Vec::new(),
             bdrho: Vec::new(),
             start_b: Vec::new(),
@@ -386,6 +414,8 @@ impl Simulation {
                 pf(&mut self.p.w);
                 pf(&mut self.p.rho);
                 pf(&mut self.p.xrest);
+                pf(&mut self.p.gdx);
+                pf(&mut self.p.gdz);
                 if with_pre {
                     pf(&mut self.u0);
                     pf(&mut self.w0);
@@ -420,13 +450,37 @@ impl Simulation {
     /// over the three contiguous column ranges of its neighbour cells, boundary group then fluid
     /// group, in index order.
     fn forces(&mut self) {
+        self.walls();
         self.pressures();
+        if self.par.ccsph {
+            self.correction_tensors();
+        }
+        if self.par.antuono {
+            self.density_gradients();
+        }
         let nb = self.p.nb;
         let n = self.p.len();
         let par = self.par;
         let grid = self.grid;
         let (x, z, u, w, rho) = (&self.p.x, &self.p.z, &self.p.u, &self.p.w, &self.p.rho);
         let (pres, irho) = (&self.pres, &self.inv_rho);
+        let (vub, vwb) = (&self.vu, &self.vw);
+        let antuono = par.antuono;
+        let grad = &self.grad;
+        let ccsph = par.ccsph;
+        let kgc = &self.kgc;
+        // The pair's corrected gradient direction [½(M_a + M_b)]⁻¹ r_ab (symmetric in a, b: the
+        // pair force stays antisymmetric); M = (xx, xz, zz).
+        let corr = |ma: [f64; 3], mb: [f64; 3], dx: f64, dz: f64| -> (f64, f64) {
+            let (axx, axz, azz) = (
+                0.5 * (ma[0] + mb[0]),
+                0.5 * (ma[1] + mb[1]),
+                0.5 * (ma[2] + mb[2]),
+            );
+            let id = 1.0 / (axx * azz - axz * axz);
+            ((azz * dx - axz * dz) * id, (axx * dz - axz * dx) * id)
+        };
+        let mdbc = par.boundary == BoundaryModel::Mdbc;
         let (sb, sf) = (&self.start_b, &self.start_f);
         let k = &par.kernel;
         let m = par.mass;
@@ -436,6 +490,7 @@ impl Simulation {
             let (xa, za, ua, wa, ra, pa, ira) = (x[a], z[a], u[a], w[a], rho[a], pres[a], irho[a]);
             // Per-particle factors of the pair terms (m_b = m for every particle).
             let (mira, rm) = (m * ira, m * ra);
+            let ka = if ccsph { kgc[a - nb] } else { [1.0, 0.0, 1.0] };
             let mut o = FluidOut {
                 az: -G,
                 ..Default::default()
@@ -446,10 +501,12 @@ impl Simulation {
                 let (s0, s1) = (sb[lo] as usize, sb[hi + 1] as usize);
                 let (xs, zs, us, ws) = (&x[s0..s1], &z[s0..s1], &u[s0..s1], &w[s0..s1]);
                 let (rs, ps, is) = (&rho[s0..s1], &pres[s0..s1], &irho[s0..s1]);
+                let (vus, vws) = (&vub[s0..s1], &vwb[s0..s1]);
                 // Re-slice to one length so that the loop needs no bounds checks.
                 let n = xs.len();
                 let (zs, us, ws, rs, ps, is) =
                     (&zs[..n], &us[..n], &ws[..n], &rs[..n], &ps[..n], &is[..n]);
+                let (vus, vws) = (&vus[..n], &vws[..n]);
                 for j in 0..n {
                     let (dx, dz) = (xa - xs[j], za - zs[j]);
                     let r2 = dx * dx + dz * dz;
@@ -457,14 +514,21 @@ impl Simulation {
                         continue;
                     }
                     let f = k.f(r2.sqrt());
+                    // Corrected gradient direction L r_ab (the wall takes the fluid's tensor).
+                    let (cx, cz) = if ccsph {
+                        corr(ka, ka, dx, dz)
+                    } else {
+                        (dx, dz)
+                    };
                     let dot = (ua - us[j]) * dx + (wa - ws[j]) * dz;
+                    let dotc = (ua - us[j]) * cx + (wa - ws[j]) * cz;
+                    let dotv = (ua - vus[j]) * dx + (wa - vws[j]) * dz;
                     let inv = 1.0 / (r2 + par.eta2);
-                    let s = f
-                        * (terms::pressure::pair(mira, pa, ps[j], is[j])
-                            + terms::viscosity::pair(cv, dot, inv, ra, rs[j]));
-                    o.ax += s * dx;
-                    o.az += s * dz;
-                    o.drho += f * terms::continuity::pair(rm, is[j], dot);
+                    let sp = f * terms::pressure::pair(mira, pa, ps[j], is[j]);
+                    let sv = f * terms::viscosity::pair(cv, dotv, inv, ra, rs[j]);
+                    o.ax += sp * cx + sv * dx;
+                    o.az += sp * cz + sv * dz;
+                    o.drho += f * terms::continuity::pair(rm, is[j], dotc);
                     let v = (dot * inv).abs();
                     if v > o.visc {
                         o.visc = v;
@@ -486,17 +550,26 @@ impl Simulation {
                         continue;
                     }
                     let f = k.f(r2.sqrt());
+                    let (cx, cz) = if ccsph {
+                        corr(ka, kgc[s0 - nb + j], dx, dz)
+                    } else {
+                        (dx, dz)
+                    };
                     let dot = (ua - us[j]) * dx + (wa - ws[j]) * dz;
+                    let dotc = (ua - us[j]) * cx + (wa - ws[j]) * cz;
                     let inv = 1.0 / (r2 + par.eta2);
-                    let s = f
-                        * (terms::pressure::pair(mira, pa, ps[j], is[j])
-                            + terms::viscosity::pair(cv, dot, inv, ra, rs[j]));
-                    o.ax += s * dx;
-                    o.az += s * dz;
+                    let sp = f * terms::pressure::pair(mira, pa, ps[j], is[j]);
+                    let sv = f * terms::viscosity::pair(cv, dot, inv, ra, rs[j]);
+                    o.ax += sp * cx + sv * dx;
+                    o.az += sp * cz + sv * dz;
                     let rh_ba = par.rhoh_per_m * dz;
-                    o.drho += f
-                        * (terms::continuity::pair(rm, is[j], dot)
-                            + terms::diffusion::pair(km, ra, rs[j], is[j], rh_ba, r2, inv));
+                    let mut d = terms::diffusion::pair(km, ra, rs[j], is[j], rh_ba, r2, inv);
+                    if antuono {
+                        let (gb, ga) = (grad[s0 - nb + j], grad[a - nb]);
+                        let gdot = (ga.0 + gb.0) * dx + (ga.1 + gb.1) * dz;
+                        d += terms::diffusion::antuono_pair(km, is[j], gdot);
+                    }
+                    o.drho += f * (terms::continuity::pair(rm, is[j], dotc) + d);
                     let v = (dot * inv).abs();
                     if v > o.visc {
                         o.visc = v;
@@ -544,16 +617,184 @@ impl Simulation {
             });
         let mut bdrho = std::mem::take(&mut self.bdrho);
         bdrho.resize(nb, 0.0);
-        bdrho
-            .par_chunks_mut(CHUNK)
+        if !mdbc {
+            bdrho
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    for (j, o) in chunk.iter_mut().enumerate() {
+                        *o = boundary(c * CHUNK + j);
+                    }
+                });
+        }
+        self.fout = fout;
+        self.bdrho = bdrho;
+    }
+
+    /// The walls' state for a force evaluation: with mDBC each boundary particle's density
+    /// extrapolated from the fluid at its ghost node ([`super::boundary`]), and the velocity the
+    /// viscous term sees in it (`vu`, `vw`): the wall's own, or its free-slip mirror.
+    fn walls(&mut self) {
+        let nb = self.p.nb;
+        self.vu.resize(nb, 0.0);
+        self.vw.resize(nb, 0.0);
+        if self.par.boundary != BoundaryModel::Mdbc {
+            self.vu.copy_from_slice(&self.p.u[..nb]);
+            self.vw.copy_from_slice(&self.p.w[..nb]);
+            return;
+        }
+        let par = self.par;
+        let grid = self.grid;
+        let k = &par.kernel;
+        let m = par.mass;
+        let rho_ref = par.eos.rho0;
+        let free_slip = par.slip == Slip::FreeSlip;
+        let p = &self.p;
+        let (x, z, u, w, rho) = (&p.x, &p.z, &p.u, &p.w, &p.rho);
+        let (gdx, gdz) = (&p.gdx, &p.gdz);
+        let sf = &self.start_f;
+        let ghost = |b: usize| -> (f64, f64, f64) {
+            let (gx, gz) = (x[b] + gdx[b], z[b] + gdz[b]);
+            let mut s = super::boundary::GhostSums::default();
+            let (ranges, nr) = grid.ranges(gx, gz);
+            for &(lo, hi) in &ranges[..nr] {
+                for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
+                    let (dx, dz) = (gx - x[j], gz - z[j]);
+                    let r2 = dx * dx + dz * dz;
+                    if r2 >= k.support2 {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    s.add(dx, dz, k.w(r), k.f(r), m, rho[j], u[j], w[j]);
+                }
+            }
+            let rb = s.density(gdx[b], gdz[b], rho_ref);
+            let (vu, vw) = match (free_slip, s.velocity()) {
+                (true, Some((ug, wg))) => {
+                    super::boundary::free_slip(ug, wg, u[b], w[b], gdx[b], gdz[b])
+                }
+                _ => (u[b], w[b]),
+            };
+            (rb, vu, vw)
+        };
+        let mut out = std::mem::take(&mut self.ghost_out);
+        out.resize(nb, (0.0, 0.0, 0.0));
+        out.par_chunks_mut(CHUNK)
             .enumerate()
             .for_each(|(c, chunk)| {
                 for (j, o) in chunk.iter_mut().enumerate() {
-                    *o = boundary(c * CHUNK + j);
+                    *o = ghost(c * CHUNK + j);
                 }
             });
-        self.fout = fout;
-        self.bdrho = bdrho;
+        for (b, &(r, vu, vw)) in out.iter().enumerate() {
+            self.p.rho[b] = r;
+            self.vu[b] = vu;
+            self.vw[b] = vw;
+        }
+        self.ghost_out = out;
+    }
+
+    /// The kernel-gradient correction tensor of every fluid particle (CCSPH; Bonet & Lok 1999,
+    /// eq. 38; in the pair-symmetric form of GPUSPH's CCSPH, Sodi et al. 2022):
+    /// `M_a = −Σ_b F_ab V_b r_ab ⊗ r_ab` over fluid and wall neighbours (≈ I in a full support;
+    /// `∇W = F r`), stored as (xx, xz, zz); the identity where det M_a < `ccsph_min_det` (a
+    /// truncated support near the free surface, where the inverse would amplify noise).
+    fn correction_tensors(&mut self) {
+        let nb = self.p.nb;
+        let n = self.p.len();
+        let par = self.par;
+        let grid = self.grid;
+        let k = &par.kernel;
+        let m = par.mass;
+        let (x, z, irho) = (&self.p.x, &self.p.z, &self.inv_rho);
+        let (sb, sf) = (&self.start_b, &self.start_f);
+        let min_det = par.ccsph_min_det;
+        let tensor = |a: usize| -> [f64; 3] {
+            let (xa, za) = (x[a], z[a]);
+            let (mut mxx, mut mxz, mut mzz) = (0.0, 0.0, 0.0);
+            let (ranges, nr) = grid.ranges(xa, za);
+            for &(lo, hi) in &ranges[..nr] {
+                let b_range = sb[lo] as usize..sb[hi + 1] as usize;
+                let f_range = nb + sf[lo] as usize..nb + sf[hi + 1] as usize;
+                for j in b_range.chain(f_range) {
+                    let (dx, dz) = (xa - x[j], za - z[j]);
+                    let r2 = dx * dx + dz * dz;
+                    if r2 >= k.support2 || r2 == 0.0 {
+                        continue;
+                    }
+                    let fv = k.f(r2.sqrt()) * m * irho[j];
+                    mxx -= fv * dx * dx;
+                    mxz -= fv * dx * dz;
+                    mzz -= fv * dz * dz;
+                }
+            }
+            if mxx * mzz - mxz * mxz < min_det {
+                [1.0, 0.0, 1.0]
+            } else {
+                [mxx, mxz, mzz]
+            }
+        };
+        let mut kgc = std::mem::take(&mut self.kgc);
+        kgc.resize(n - nb, [1.0, 0.0, 1.0]);
+        kgc.par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                for (j, o) in chunk.iter_mut().enumerate() {
+                    *o = tensor(nb + c * CHUNK + j);
+                }
+            });
+        self.kgc = kgc;
+    }
+
+    /// The renormalised density gradient of every fluid particle over its fluid neighbours
+    /// ([`terms::diffusion::antuono_pair`]); zero where the renormalisation matrix is singular
+    /// (an isolated particle), which leaves the Molteni–Colagrossi term there.
+    fn density_gradients(&mut self) {
+        let nb = self.p.nb;
+        let n = self.p.len();
+        let par = self.par;
+        let grid = self.grid;
+        let k = &par.kernel;
+        let m = par.mass;
+        let (x, z, rho, irho) = (&self.p.x, &self.p.z, &self.p.rho, &self.inv_rho);
+        let sf = &self.start_f;
+        let gradient = |a: usize| -> (f64, f64) {
+            let (xa, za, ra) = (x[a], z[a], rho[a]);
+            // M = Σ r_ba ⊗ ∇_a W V_b = −Σ F V r_ab ⊗ r_ab (symmetric), g = Σ (ρ_b − ρ_a) ∇_a W V_b.
+            let (mut mxx, mut mxz, mut mzz, mut gx, mut gz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            let (ranges, nr) = grid.ranges(xa, za);
+            for &(lo, hi) in &ranges[..nr] {
+                for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
+                    let (dx, dz) = (xa - x[j], za - z[j]);
+                    let r2 = dx * dx + dz * dz;
+                    if r2 >= k.support2 || r2 == 0.0 {
+                        continue;
+                    }
+                    let fv = k.f(r2.sqrt()) * m * irho[j];
+                    mxx -= fv * dx * dx;
+                    mxz -= fv * dx * dz;
+                    mzz -= fv * dz * dz;
+                    let d = (rho[j] - ra) * fv;
+                    gx += d * dx;
+                    gz += d * dz;
+                }
+            }
+            let det = mxx * mzz - mxz * mxz;
+            if det <= 1e-6 * (mxx + mzz) * (mxx + mzz) {
+                return (0.0, 0.0);
+            }
+            ((mzz * gx - mxz * gz) / det, (mxx * gz - mxz * gx) / det)
+        };
+        let mut grad = std::mem::take(&mut self.grad);
+        grad.resize(n - nb, (0.0, 0.0));
+        grad.par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                for (j, o) in chunk.iter_mut().enumerate() {
+                    *o = gradient(nb + c * CHUNK + j);
+                }
+            });
+        self.grad = grad;
     }
 
     /// The time step from the current forces (Monaghan & Kos 1999, as DualSPHysics).
@@ -668,8 +909,10 @@ impl Simulation {
                     *w += half * o.az;
                     *r += half * o.drho;
                 });
-            for i in 0..nb {
-                p.rho[i] = (p.rho[i] + half * self.bdrho[i]).max(rho_ref);
+            if self.par.boundary == BoundaryModel::Dbc {
+                for i in 0..nb {
+                    p.rho[i] = (p.rho[i] + half * self.bdrho[i]).max(rho_ref);
+                }
             }
         }
         let t = self.clock.t;
@@ -714,9 +957,11 @@ impl Simulation {
                     let eps = -(o.drho / *r) * dt;
                     *r = r0 * (2.0 - eps) / (2.0 + eps);
                 });
-            for i in 0..nb {
-                let eps = -(self.bdrho[i] / p.rho[i]) * dt;
-                p.rho[i] = (self.rho0[i] * (2.0 - eps) / (2.0 + eps)).max(rho_ref);
+            if self.par.boundary == BoundaryModel::Dbc {
+                for i in 0..nb {
+                    let eps = -(self.bdrho[i] / p.rho[i]) * dt;
+                    p.rho[i] = (self.rho0[i] * (2.0 - eps) / (2.0 + eps)).max(rho_ref);
+                }
             }
         }
         if let Some(a) = &mut self.absorber {

@@ -4,6 +4,7 @@
 //!
 //! | file | owns |
 //! |---|---|
+//! | [`boundary`] | modified dynamic boundary (mDBC): ghost nodes, extrapolated wall density |
 //! | [`kernel`] | Wendland C2 kernel |
 //! | [`eos`] | Tait equation of state |
 //! | [`terms`] | pressure, viscosity, continuity, density diffusion, damping zone (one file each) |
@@ -16,6 +17,7 @@
 //!
 //! Entry points: [`run_case`] (what `meadow run` and `meadow validate` call), [`bench_case`] (the
 //! standard throughput case of `meadow bench`), and [`integrator::Simulation`] for tests.
+pub mod boundary;
 pub mod eos;
 pub mod gauges;
 pub mod integrator;

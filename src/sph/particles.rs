@@ -41,6 +41,11 @@ pub struct Particles {
     pub kind: Vec<u8>,
     /// Boundary: rest x of the particle (the piston adds its displacement).
     pub xrest: Vec<f64>,
+    /// Boundary: x offset from the particle to its ghost node, its mirror image across the
+    /// wall (modified dynamic boundary, [`crate::sph::boundary`]); fluid entries 0.
+    pub gdx: Vec<f64>,
+    /// Boundary: z offset from the particle to its ghost node; fluid entries 0.
+    pub gdz: Vec<f64>,
 }
 
 impl Particles {
@@ -136,6 +141,12 @@ pub fn layout(flume: &Flume, dp: f64, layers: usize, region: FluidRegion, back: 
         }
     }
     let n = p.x.len();
+    let (gdx, gdz) =
+        super::boundary::ghost_offsets(flume, &p.x[..p.nb], &p.z[..p.nb], &p.kind[..p.nb]);
+    p.gdx = gdx;
+    p.gdz = gdz;
+    p.gdx.resize(n, 0.0);
+    p.gdz.resize(n, 0.0);
     p.u = vec![0.0; n];
     p.w = vec![0.0; n];
     p.rho = vec![0.0; n];
