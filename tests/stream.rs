@@ -69,7 +69,7 @@ fn celerity_approaches_stokes_third_order() {
     assert_order(e1, e2, 2e-5, 12.0..20.0, "celerity, O(ε⁴)");
 }
 
-/// Stokes' second-order harmonic (Stokes 1847; `wave-theory.md` §3.2's G⁺_nn limit):
+/// Stokes' second-order harmonic (Stokes 1847; the G⁺ₙₙ limit of `docs/wave-theory.md` §7):
 /// E₂ = (k E₁²/4) cosh kh (2 + cosh 2kh)/sinh³ kh, error O(ε²) relative.
 #[test]
 fn second_harmonic_approaches_stokes_second_order() {
@@ -287,22 +287,27 @@ fn integrated_decay_is_dalrymple_for_small_waves() {
     assert!(beta > alpha * f0 && beta < alpha, "{beta} vs {alpha}, {f0}");
 }
 
-/// The harness's reference (`validate::adapter::dalrymple_stream_beta`, fitted at gauge positions
-/// that start at an arbitrary x) is Dalrymple's α̃ for a small wave.
+/// The harness's reference (`validate::references::dalrymple_stream_beta`, fitted at gauge
+/// positions that start at an arbitrary x) is Dalrymple's α̃ for a small wave.
 #[test]
 fn harness_reference_is_dalrymple_for_small_waves() {
     let xs = [3.0, 4.0, 5.0, 6.0, 7.0];
-    let beta = meadow::validate::adapter::dalrymple_stream_beta(
-        1.0,
-        10.0,
+    let canopy = meadow::theory::stream::Canopy {
+        height: 0.24,
+        cd: 1.0,
+        a: 10.0,
+    };
+    let beta = meadow::validate::references::dalrymple_stream_beta(
+        &canopy,
         0.004,
         HeightMeasure::Fundamental,
         1.6,
         0.4,
-        0.24,
         &xs,
     )
     .unwrap();
-    let alpha = meadow::validate::adapter::dalrymple_alpha(1.0, 10.0, 0.004, 1.6, 0.4, 0.24);
+    let k = meadow::theory::Dispersion::from_period(1.6, 0.4).k;
+    let layer = meadow::theory::vegetation::CanopyLayer::bottom_mounted(0.24, 1.0, 10.0);
+    let alpha = meadow::theory::vegetation::dalrymple_alpha(k, 0.4, 0.004, &[layer]);
     assert!((beta - alpha).abs() / alpha < 2e-3, "{beta} vs {alpha}");
 }
