@@ -37,7 +37,9 @@ fn main() {
     let (duration, t0, t1) = (f("duration", 30.0), f("t0", 14.0), f("t1", 30.0));
     let (length, damping) = (f("length", 18.0), f("damping", 14.0));
     let threads = f("threads", 2.0) as usize;
-    let layers = f("layers", 3.0) as usize;
+    let layers = args
+        .get("layers")
+        .map_or(String::new(), |l| format!("boundary_layers = {l}"));
     let num = args
         .get("num")
         .cloned()
@@ -58,7 +60,7 @@ fn main() {
     }
     let mut gauges = String::new();
     for (i, x) in xs.iter().enumerate() {
-        gauges += &format!("[[gauges]]\nname = \"s{i}\"\nx = {x}\n");
+        gauges += &format!("[[gauges]]\nname = \"s{i}\"\nx = {x}\nkind = \"elevation\"\n");
         gauges += &format!("[[gauges]]\nname = \"c{i}\"\nx = {x}\nkind = \"column\"\n");
     }
     let text = format!(
@@ -70,7 +72,7 @@ depth = {depth}
 damping = {{ x_start = {damping} }}
 [particles]
 dp = {dp}
-boundary_layers = {layers}
+{layers}
 [numerics]
 {coefsound}
 {num}

@@ -5,9 +5,10 @@
 //! Coordinates (those of the solver): `x` from the paddle's mean position, `z` up with the bed at
 //! `z = 0` at the paddle and the still-water level (SWL) at `z = depth`.
 //!
-//! The `[numerics]` defaults: coefh = 1.5, coefsound = 20, CFL = 0.2, Monaghan α = 0.001,
-//! Fourtakas density diffusion δ = 0.1, ρ0 = 1000 kg/m³ ([`NumericsFile`] says why coefh and α
-//! differ from the DualSPHysics values 1.0 and 0.01 that the throughput benchmark uses).
+//! The `[numerics]` defaults: mDBC walls with free slip, coefh = 2.0, coefsound = 20, CFL = 0.2,
+//! Monaghan α = 0.001, Fourtakas density diffusion δ = 0.1, ρ0 = 1000 kg/m³ ([`NumericsFile`]
+//! says why they differ from the DualSPHysics values (DBC, coefh 1.0, α 0.01) that the throughput
+//! benchmark uses).
 use super::{check_positive, check_range, CaseError};
 use serde::{Deserialize, Serialize};
 
@@ -333,28 +334,36 @@ pub enum Slip {
 
 /// `[numerics]` as written (all optional).
 ///
-/// Defaults are chosen for carrying waves over many wavelengths, and differ from the bench case's
-/// DualSPHysics values (coefh 1.0, α 0.01, which `meadow bench` states explicitly) in two places,
-/// both settled on a bare flume against linear theory (depth 0.3 m, dp 0.015 m (depth/dp 20),
-/// H 0.03 m, T 1.2 s, first-order piston; `tests/flume.rs` and the README give the figures):
+/// Defaults are chosen for carrying waves over many wavelengths, on bare flumes against linear
+/// theory and Biésel's paddle target (never on a case the harness judges), and differ from the
+/// bench case's DualSPHysics values (DBC walls, coefh 1.0, α 0.01, which `meadow bench` states
+/// explicitly):
 ///
-/// - **coefh = 1.5** (h = 2.12 dp, support 4.24 dp). With coefh = 1.0 (support 2.83 dp, ~25
-///   neighbours) the waves run 6–7 % fast (k 3.32 vs 3.55 m⁻¹ from the gauge phases) and are
-///   10 % low 0.5 m from the paddle whatever α; coefh 1.2 gives k −1.5 %, coefh 1.5 −0.2 %. This
-///   is the kernel-width dependence reported by Colagrossi, Souto-Iglesias, Antuono & Marrone
-///   (2013, Phys. Rev. E 87, 023302): with too few neighbours, spurious vorticity over-damps
-///   gravity waves, and the neighbour count needed grows with the Reynolds number.
+/// - **Walls: mDBC with free slip** (`boundary = "mdbc"`, `slip = "free-slip"`;
+///   [`crate::sph::boundary`]). Regular waves H 0.06 m, T 2 s, h 0.4 m, h/dp 12, coefsound 10,
+///   12 m flume (damping from 8 m), second-order paddle, incident and reflected waves separated
+///   on the mass-column gauges 1–7 m over 8–16 s (`examples/flume_accuracy.rs`): the dynamic
+///   boundary generates the wave 5.1 % below the paddle's target (the gap of ~h it opens at the
+///   piston and bed) and loses 1.46 %/m; mDBC with free slip generates it −0.7 % low and loses
+///   1.28 %/m; mDBC no-slip generates alike and loses more (a sheared bed).
+/// - **coefh = 2.0** (h = 2.83 dp, support 5.66 dp, ~50 neighbours). With the mDBC walls the loss
+///   along the flume falls from 1.28 %/m (coefh 1.5) to 0.90 (1.75) and 0.33 %/m (2.0; generation
+///   −1.3 %), and the waves' wavenumber is within 0.8 % of linear dispersion. This is the
+///   kernel-width dependence reported by Colagrossi, Souto-Iglesias, Antuono & Marrone (2013,
+///   Phys. Rev. E 87, 023302): with too few neighbours, spurious vorticity and lattice noise
+///   over-damp gravity waves. Wider kernels (2.25, 2.5) did not help further (0.8 %/m), and the
+///   kernel-gradient correction (`ccsph_min_det`) let the waves grow (an energy source at the
+///   wall–free-surface corner), so it is off.
 /// - **α = 0.001**. Monaghan's artificial viscosity acts as a kinematic viscosity
 ///   ν = α h c0 / (2(d + 2)) = α h c0 / 8 in 2D (Monaghan 2005, Rep. Prog. Phys. 68, 1703). At
 ///   α = 0.01 that is ~10⁻³ m²/s here, a thousand times water's, and linear theory's laminar
-///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348), an estimate
-///   made for this choice, not code of meadow — predicts ~7 % of height lost per metre; measured:
-///   −11 % at 2 m, −16 % at 3 m. α = 0.001 lost −6 % at 2 m, −8 % at 3 m
-///   (including ≈ −3 % already 0.5 m from the paddle), and stayed stable.
+///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348) — predicts
+///   several per cent of height lost per metre. With mDBC and coefh 2, α = 0 changes the loss by
+///   less than 0.01 %/m and is kept off only for robustness.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsFile {
-    /// h = coefh·√2·dp (default 1.5).
+    /// h = coefh·√2·dp (default 2.0).
     pub coefh: Option<f64>,
     /// c0 = coefsound·√(g·depth) (default 20).
     pub coefsound: Option<f64>,
@@ -368,9 +377,9 @@ pub struct NumericsFile {
     pub delta: Option<f64>,
     /// Reference density ρ0 [kg/m³] (default 1000).
     pub rho0: Option<f64>,
-    /// Wall model: `dbc` or `mdbc`.
+    /// Wall model: `mdbc` (default) or `dbc`.
     pub boundary: Option<BoundaryModel>,
-    /// Wall slip with `mdbc`: `no-slip` or `free-slip`.
+    /// Wall slip with `mdbc`: `free-slip` (default) or `no-slip` (`dbc` is always no-slip).
     pub slip: Option<Slip>,
     /// Kernel-gradient correction (CCSPH) with this minimum determinant (none if absent).
     pub ccsph_min_det: Option<f64>,
@@ -422,7 +431,7 @@ impl NumericsFile {
     /// Check the numerical parameters.
     pub fn validate(&self) -> Result<Numerics, CaseError> {
         Ok(Numerics {
-            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.5), 0.5, 3.0, "")?,
+            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(2.0), 0.5, 3.0, "")?,
             coefsound: check_range(
                 "numerics.coefsound",
                 self.coefsound.unwrap_or(20.0),
@@ -451,9 +460,9 @@ impl NumericsFile {
                 .ccsph_min_det
                 .map(|d| check_range("numerics.ccsph_min_det", d, 0.0, 1.0, ""))
                 .transpose()?,
-            boundary: self.boundary.unwrap_or(BoundaryModel::Dbc),
+            boundary: self.boundary.unwrap_or(BoundaryModel::Mdbc),
             slip: match (self.boundary, self.slip) {
-                (Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::NoSlip),
+                (None | Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::FreeSlip),
                 (_, Some(Slip::FreeSlip)) => {
                     return Err(CaseError::new(
                         "numerics.slip",

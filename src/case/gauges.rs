@@ -7,17 +7,18 @@ use serde::Deserialize;
 #[serde(rename_all = "lowercase")]
 pub enum GaugeKind {
     /// Free-surface elevation above still water at x [m], DualSPHysics' SWL method (the
-    /// half-mass level of the kernel-summed mass; `crate::sph::gauges`).
+    /// half-mass level of the kernel-summed mass; `crate::sph::gauges`). It reads a flowing
+    /// wave a few per cent above the particles' mass column.
     Elevation,
     /// Free-surface elevation above still water at x [m] from the particles' mass column (their
-    /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`).
+    /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`). The default.
     Column,
     /// Horizontal and vertical velocity at (x, z) [m/s].
     Velocity,
 }
 
 fn default_kind() -> GaugeKind {
-    GaugeKind::Elevation
+    GaugeKind::Column
 }
 
 /// One `[[gauges]]` entry as written.
@@ -31,7 +32,7 @@ pub struct GaugeFile {
     /// Height above the still-water level for velocity probes [m] (negative below SWL).
     #[serde(default)]
     pub z: Option<f64>,
-    /// `elevation` (default; SWL method), `column` (mass column) or `velocity`.
+    /// `column` (default; mass column), `elevation` (DualSPHysics' SWL method) or `velocity`.
     #[serde(default = "default_kind")]
     pub kind: GaugeKind,
 }

@@ -13,17 +13,21 @@
 //!   largest particle `x` (a lone particle sums only `m W(0) = 7 ρ0 dp²/(4π h²)`, 0.28 ρ0 at
 //!   h = √2 dp and less for wider kernels, so spray cannot count). For a compact block whose last column sits at `x_c` the
 //!   half-mass edge is at `x_c + dp/2`, the block's material edge.
-//! * Mass-column elevation at `x` (`kind = "column"`): the fluid volume of the particles, at the
-//!   reference density, per unit length around `x`, `Σ_b (m_b/ρ0) W₁(x − x_b)`, minus the local
-//!   still-water depth, with `W₁` the one-dimensional Wendland C2 kernel of the same `h`
-//!   (`W₁(q) = 5/(8h) (1 − q/2)³ (1 + 3q/2)`, `q = |x|/h ≤ 2`; Wendland 1995), which integrates
-//!   to one. It is the particles' own mass balance: its time derivative is minus the x-derivative
-//!   of their volume flux (exact mass conservation), whatever the arrangement of the particles at
+//! * Mass-column elevation at `x` (`kind = "column"`, the default): the fluid volume of the
+//!   particles, at the reference density, per unit length around `x`, minus the local still-water
+//!   depth. With `C_s(x) = Σ_b (m_b/ρ0) W₁(x − x_b; s)` and `W₁` the one-dimensional Wendland C2
+//!   kernel of width `s` (`W₁(q) = 5/(8s) (1 − q/2)³ (1 + 3q/2)`, `q = |x|/s ≤ 2`; Wendland 1995),
+//!   which integrates to one, the gauge reads the Richardson combination `(4 C_h − C_2h)/3`: a
+//!   single `C_h` is the column convolved with `W₁`, which multiplies a wave of wavenumber k by
+//!   the kernel's transform `1 − (kh)² μ₂/2 + …` (`μ₂ = ∫q² W₁ dq = 8/21`), 3.4 % low for
+//!   kh = 0.42 (T = 1.2 s at h/dp 12, coefh 2); the combination has a zero second moment, and its
+//!   transform differs from one by O((kh)⁴): 0.2 % at kh = 0.42, 0.004 % at kh = 0.16 (T = 2 s).
+//!   It is the particles' own mass balance: its time derivative is minus the x-derivative of
+//!   their volume flux (exact mass conservation), whatever the arrangement of the particles at
 //!   the surface. The SWL method reads the half-mass level of the kernel-summed mass instead,
 //!   which depends on how the surface particles are packed: on a flowing regular wave at h/dp 12
-//!   it read the fundamental 3.0 % above this gauge and 4.6 % above the particles' evolved
-//!   volume Σ m/ρ_b (`examples/continuity.rs`), while
-//!   both read an ordered Airy particle field to 1 % (`tests/flume.rs`).
+//!   it read the fundamental 3.0 % above the mass column (DBC walls, coefh 1.5), while both read
+//!   an ordered Airy particle field to 1 % (`tests/flume.rs`).
 //! * Velocity at `(x, z)`: the Shepard-normalised interpolation
 //!   `u(r) = Σ_b V_b u_b W_b / Σ_b V_b W_b`, `V_b = m_b/ρ_b` (Shepard 1968); NaN when no fluid
 //!   particle is within 2h (a probe in air).
@@ -101,18 +105,31 @@ pub fn column_elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -
     let st = sim.fluid_starts();
     let g = &sim.grid;
     let (cx, _) = g.cell_xz(x, g.z0);
-    let mut sum = 0.0;
-    for col in cx.saturating_sub(1)..=(cx + 1).min(g.ncx - 1) {
+    // W₁ of width h and of width 2h, summed over the cell columns within 4h of x.
+    let reach = (4.0 * h / g.size).ceil() as usize;
+    let (mut s1, mut s2) = (0.0, 0.0);
+    for col in cx.saturating_sub(reach)..=(cx + reach).min(g.ncx - 1) {
         let (lo, hi) = (col * g.ncz, col * g.ncz + g.ncz - 1);
         for b in p.nb + st[lo] as usize..p.nb + st[hi + 1] as usize {
             let q = (x - p.x[b]).abs() / h;
             if q < 2.0 {
-                let t = 1.0 - 0.5 * q;
-                sum += t * t * t * (1.0 + 1.5 * q);
+                s1 += wendland_1d(q);
+            }
+            if q < 4.0 {
+                s2 += 0.5 * wendland_1d(0.5 * q);
             }
         }
     }
-    volume * 5.0 / (8.0 * h) * sum - (depth - bed_z)
+    // Richardson: (4 C_h − C_2h)/3 (module doc).
+    let column = volume / h * (4.0 * s1 - s2) / 3.0;
+    column - (depth - bed_z)
+}
+
+/// The one-dimensional Wendland C2 kernel times h, `5/8 (1 − q/2)³ (1 + 3q/2)` for `q < 2`.
+#[inline]
+fn wendland_1d(q: f64) -> f64 {
+    let t = 1.0 - 0.5 * q;
+    0.625 * t * t * t * (1.0 + 1.5 * q)
 }
 
 /// Surge-front position [m]: the largest `x` where the kernel-summed fluid mass reaches

@@ -148,6 +148,7 @@ damping = { x_start = 7.0, x_end = 10.0 }
 [particles]
 dp = DP
 [numerics]
+boundary = "dbc"
 coefh = 1.0
 coefsound = 20.0
 cfl = 0.2
@@ -244,9 +245,10 @@ pub fn simulation_for(case: &Case) -> Result<Simulation, RunError> {
     }
     if !case.vegetation.is_empty() {
         let flume = case.flume.clone();
-        sim.vegetation = Some(VegetationDrag::new(&case.vegetation, move |x| {
-            flume.bed_z(x)
-        }));
+        sim.vegetation = Some(
+            VegetationDrag::new(&case.vegetation, move |x| flume.bed_z(x))
+                .with_particle_size(case.particles.dp),
+        );
     }
     Ok(sim)
 }

@@ -32,15 +32,18 @@
 //! runs; a solver that wants the added mass on them as well divides its acceleration inside the
 //! canopy by [`VegetationDrag::inertia_factor`] (not done by `apply`).
 //!
-//! **Particle scale: sharp edges.** A particle feels the drag of the canopy at its own position:
-//! inside `x_start ≤ x < x_end` and `z_min ≤ s < z_max` (`s = z − bed(x)` height above the bed),
-//! nothing outside. The momentum equation is solved at particle positions, and each particle
-//! carries its share of the fluid volume, so the sum of the per-particle drag over a patch is a
-//! midpoint-rule integral of `½ρCd a u|u|` over exactly the canopy volume: the edge error is
-//! O(dp) for one row and averages out as particles move through the edge. Smoothing over a kernel
-//! length would spread drag up to ~2h beyond the canopy top, onto particles the closed forms
-//! (§5.2) take as drag-free, and it would need a renormalisation to keep `∫a dz`. The half-open
-//! intervals make stacked layers and adjacent patches tile without double counting.
+//! **Particle cells.** Each fluid particle carries the fluid of a `dp × dp` cell around it, so
+//! it feels the drag times the fraction of that cell inside the canopy, `f = f_x f_z`, with `f_x`
+//! the fraction of `[x − dp/2, x + dp/2]` in `[x_start, x_end)` and `f_z` that of
+//! `[s − dp/2, s + dp/2]` in `[z_min, z_max)` (`s = z − bed(x)`, the height above the bed). The
+//! sum of `f dp²` over a lattice of particles is then exactly the canopy's area, wherever the
+//! lattice rows fall relative to the canopy top and edges: a canopy 2.3 dp tall gets 2.3 rows'
+//! worth of drag, not the 2 or 3 whose centres it contains (a point test). The drag stays on the
+//! particles that carry the canopy's fluid, not spread over a kernel length (which would put drag
+//! up to 2h above the canopy, where the closed forms of §5.2 take the flow as drag-free). Without
+//! a particle size ([`VegetationDrag::with_particle_size`]) a particle is a point: sharp
+//! half-open intervals, which tile stacked layers and adjacent patches without double counting,
+//! as the fractions do.
 //!
 //! **Cost.** Patches are reduced at construction to their x-bounds; particles outside the union's
 //! x-range cost one comparison pair (measured in `benches/vegetation.rs`). No reductions:
@@ -80,6 +83,9 @@ pub struct VegetationDrag {
     x_lo: f64,
     x_hi: f64,
     bed: Box<dyn Fn(f64) -> f64 + Send + Sync>,
+    /// Half the particle spacing: each particle stands for the cell `±half` around it (0: a
+    /// point, sharp edges).
+    half: f64,
 }
 
 impl std::fmt::Debug for VegetationDrag {
@@ -158,6 +164,16 @@ fn layer_report(l: &Layer) -> LayerReport {
     }
 }
 
+/// The fraction of the interval `[c − d, c + d]` inside `[lo, hi)`; for `d = 0`, whether `c`
+/// lies in it (1 or 0).
+#[inline]
+fn inside(c: f64, d: f64, lo: f64, hi: f64) -> f64 {
+    if d == 0.0 {
+        return if c >= lo && c < hi { 1.0 } else { 0.0 };
+    }
+    ((c + d).min(hi) - (c - d).max(lo)).max(0.0) / (2.0 * d)
+}
+
 impl VegetationDrag {
     /// Build the drag of `patches` over a bed at elevation `bed(x)` [m above the flume datum].
     pub fn new(patches: &[Patch], bed: impl Fn(f64) -> f64 + Send + Sync + 'static) -> Self {
@@ -208,7 +224,15 @@ impl VegetationDrag {
             x_lo,
             x_hi,
             bed: Box::new(bed),
+            half: 0.0,
         }
+    }
+
+    /// Weigh each particle's drag by the fraction of its cell (`dp × dp` around it) inside the
+    /// canopy (module doc: particle cells); without this, each particle is a point.
+    pub fn with_particle_size(mut self, dp: f64) -> Self {
+        self.half = 0.5 * dp;
+        self
     }
 
     /// Whether any patch exists.
@@ -221,20 +245,23 @@ impl VegetationDrag {
     #[inline]
     fn coefficients(&self, x: f64, z: f64) -> (f64, f64, f64) {
         let (mut ch, mut cv, mut m) = (0.0, 0.0, 0.0);
-        if x < self.x_lo || x >= self.x_hi {
+        let d = self.half;
+        if x + d <= self.x_lo || x - d >= self.x_hi {
             return (ch, cv, m);
         }
         let s = z - (self.bed)(x);
         for p in &self.patches {
-            if x < p.x_start || x >= p.x_end {
+            let fx = inside(x, d, p.x_start, p.x_end);
+            if fx == 0.0 {
                 continue;
             }
             for l in &p.layers {
-                if s >= l.z_min && s < l.z_max {
-                    ch += l.c;
-                    m += l.m;
+                let f = fx * inside(s, d, l.z_min, l.z_max);
+                if f > 0.0 {
+                    ch += f * l.c;
+                    m += f * l.m;
                     if p.vertical {
-                        cv += l.c;
+                        cv += f * l.c;
                     }
                 }
             }
@@ -328,6 +355,48 @@ mod tests {
             }
         }
         (x, z, u, w)
+    }
+
+    /// With particle cells, the drag coefficient summed over a lattice of particles (rows at
+    /// (j + ½) dp above the bed, as the flume fills it) times dp² is the canopy's area
+    /// `C (x_end − x_start) height` exactly, wherever the canopy top falls between the rows
+    /// (heights 2.3, 2.55, 2.8 dp) and the columns fall relative to its edges (shifted by 0, dp/4,
+    /// dp/2), on a flat bed and on a slope; a point test misses up to a row.
+    #[test]
+    fn particle_cells_give_the_canopy_area_on_any_lattice() {
+        let dp = 0.02;
+        let c = 0.5 * 1.95 * 500.0 * 0.01;
+        for slope in [0.0, 0.05] {
+            for (top, shift) in [(2.3, 0.0), (2.55, 0.25), (2.8, 0.5), (2.3, 0.5)] {
+                let hc = top * dp;
+                let p = patch(&format!(
+                    "x_start = 0.5\nx_end = 0.8\nheight = {hc}\nn = 500.0\nb = 0.01\ncd = 1.95\n"
+                ));
+                let drag = VegetationDrag::new(std::slice::from_ref(&p), move |x| slope * x)
+                    .with_particle_size(dp);
+                let point = VegetationDrag::new(&[p], move |x| slope * x);
+                let (mut sum, mut sum_point) = (0.0, 0.0);
+                for i in 0..60 {
+                    let x = 0.4 + (i as f64 + shift) * dp;
+                    for j in 0..10 {
+                        let z = slope * x + (j as f64 + 0.5) * dp;
+                        sum += drag.coefficients(x, z).0 * dp * dp;
+                        sum_point += point.coefficients(x, z).0 * dp * dp;
+                    }
+                }
+                let want = c * 0.3 * hc;
+                assert!(
+                    (sum / want - 1.0).abs() < 1e-9,
+                    "slope {slope} top {top} dp, shift {shift}: {sum} vs {want}"
+                );
+                if top == 2.3 {
+                    assert!(
+                        (sum_point / want - 1.0).abs() > 0.05,
+                        "the point test: {sum_point}"
+                    );
+                }
+            }
+        }
     }
 
     /// Particles outside the patches (in x) and above the canopy keep their velocities bitwise;

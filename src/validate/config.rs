@@ -858,6 +858,9 @@ impl Scope<'_> {
             F::H13(o) => self
                 .one("h13", o)
                 .map(|(run, at)| Quantity::H13 { run, at })?,
+            F::Harmonic1(o) => self
+                .one("harmonic1", o)
+                .map(|(run, at)| Quantity::Harmonic1 { run, at })?,
             F::Harmonic2(o) => self
                 .one("harmonic2", o)
                 .map(|(run, at)| Quantity::Harmonic2 { run, at })?,

@@ -299,6 +299,10 @@ impl Ctx<'_> {
                 f_lo,
                 bound,
             } => self.incident_free_long_wave(self.run(run, row)?, gauges, *f_cut, *f_lo, *bound),
+            Quantity::Harmonic1 { run, at } => {
+                let r = self.run(run, row)?;
+                mean_over(at, |g| Ok(2.0 * self.harmonic(r, g, 1)?))
+            }
             Quantity::Harmonic2 { run, at } => {
                 let r = self.run(run, row)?;
                 mean_over(at, |g| self.harmonic(r, g, 2))

@@ -70,6 +70,8 @@ pub enum Quantity {
         f_lo: Option<f64>,
         bound: BoundWave,
     },
+    /// Height 2a₁ of the first harmonic of a regular wave [m].
+    Harmonic1 { run: String, at: Gauges },
     /// Amplitude of the 2f harmonic of a regular wave [m].
     Harmonic2 { run: String, at: Gauges },
     /// `(max − min)/mean` of the 2f amplitude over `gauges`.
@@ -186,6 +188,7 @@ impl Quantity {
             | Quantity::LowFreqVariance { run, .. }
             | Quantity::FreeLongWaveVariance { run, .. }
             | Quantity::IncidentFreeLongWaveVariance { run, .. }
+            | Quantity::Harmonic1 { run, .. }
             | Quantity::Harmonic2 { run, .. }
             | Quantity::Harmonic2Spread { run, .. } => push_new(v, run),
             Quantity::DecayBeta { run, normalise, .. }
@@ -239,6 +242,7 @@ impl Quantity {
                     gauges.join("+")
                 )
             }
+            Quantity::Harmonic1 { run, at: g } => format!("H1 = 2a1 {run}@{}", at(g)),
             Quantity::Harmonic2 { run, at: g } => format!("a2 {run}@{}", at(g)),
             Quantity::Harmonic2Spread { run, .. } => format!("a2 spread {run}"),
             Quantity::Ratio { num, den } => format!("({}) / ({})", num.label(), den.label()),

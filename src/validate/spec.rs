@@ -344,6 +344,8 @@ pub enum QuantityFile {
     Hrms(OneGaugeFile),
     /// Zero-down-crossing H1/3 [m].
     H13(OneGaugeFile),
+    /// Height 2a₁ of the first harmonic of a regular wave [m].
+    Harmonic1(OneGaugeFile),
     /// Amplitude of the 2f harmonic of a regular wave [m].
     Harmonic2(OneGaugeFile),
     /// Goda–Suzuki reflection coefficient from two gauges.
