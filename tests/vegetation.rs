@@ -107,3 +107,156 @@ fn uniform_current_decelerates_as_the_drag_law() {
     assert_eq!(checked, 5);
     eprintln!("uniform current under drag: worst relative error {worst:.2e} over 0.4 s");
 }
+
+/// The Morison inertia acts on the whole acceleration, not only on the drag (Suzuki et al. 2019:
+/// `(1 + M) du/dt = a − C u|u|`): a free block of fluid (no walls, so the only other
+/// acceleration is gravity) falling through a canopy with `drag_on_vertical` and `cm = 1`
+/// (M = cm N π b²/4 = 0.314) falls as `w = −g t/(1 + M)` (drag negligible, Cd a = 2·10⁻⁵ /m),
+/// within 0.5 %, where without the added mass it would fall as `−g t`.
+#[test]
+fn added_mass_slows_the_whole_acceleration() {
+    let flume = Flume {
+        length: 1.0,
+        depth: 0.5,
+        wall_height: 0.6,
+        bed: vec![(0.0, 0.0)],
+        damping: None,
+    };
+    let num = Numerics {
+        diffusion: Diffusion::None,
+        ..Numerics::default()
+    };
+    let dp = 0.05;
+    let mut sim = Simulation::new(&flume, dp, 3, &num, FluidRegion::BelowSwl, None, 0.0);
+    let mut p = Particles::default();
+    for i in 0..8 {
+        for j in 0..8 {
+            p.x.push(0.3 + dp * i as f64);
+            p.z.push(0.1 + dp * j as f64);
+            p.u.push(0.0);
+            p.w.push(0.0);
+            p.rho.push(num.rho0);
+            p.id.push((8 * i + j) as u32);
+            p.kind.push(0);
+            p.xrest.push(0.0);
+        }
+    }
+    sim.grid = Grid::new(-1.0, 3.0, -5.0, 2.0, 2.0 * sim.par.h);
+    sim.restore(
+        p,
+        Clock {
+            t: 0.0,
+            step: 0,
+            dt: 0.0,
+        },
+    );
+    let (n, b, cm) = (1000.0, 0.02, 1.0);
+    let patch: PatchFile = toml::from_str(&format!(
+        "x_start = 0.0\nx_end = 1.0\nheight = 10.0\nn = {n}\nb = {b}\ncd = 1e-6\ncm = {cm}\ndrag_on_vertical = true\n"
+    ))
+    .unwrap();
+    let patch = patch.validate(0, &flume, None).unwrap();
+    sim.vegetation = Some(VegetationDrag::new(&[patch], |_| -5.0));
+    let m = cm * n * std::f64::consts::PI * b * b / 4.0;
+    while sim.clock.t < 0.2 {
+        sim.step().unwrap();
+    }
+    let t = sim.clock.t;
+    let w = sim.p.w[sim.p.nb];
+    let exact = -meadow::G * t / (1.0 + m);
+    eprintln!("block under added mass: w = {w:.5} m/s at t = {t:.4}, -g t/(1+M) = {exact:.5}");
+    assert!((w / exact - 1.0).abs() < 0.005, "w = {w}, exact {exact}");
+}
+
+/// Time-mean columns `name_particles` and `name_field` of a drag-power gauge over `[t0, ∞)`.
+fn mean_drag_power(dir: &std::path::Path, name: &str, t0: f64) -> (f64, f64) {
+    let text = std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |c: &str| head.iter().position(|h| *h == c).unwrap();
+    let (ip, iff) = (
+        col(&format!("{name}_particles")),
+        col(&format!("{name}_field")),
+    );
+    let (mut sp, mut sf, mut n) = (0.0, 0.0, 0);
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        if v[0] >= t0 {
+            sp += v[ip];
+            sf += v[iff];
+            n += 1;
+        }
+    }
+    (sp / n as f64, sf / n as f64)
+}
+
+/// A thin canopy on a slope receives the drag work of the flow it stands in: regular waves
+/// (H 0.03 m, T 1.2 s, h 0.2 m, dp 0.02 m) over a 1:20 slope with a canopy 2.3 dp tall. The
+/// power the particles' drag takes, time-averaged over 3–6 s, is within 10 % of `∫ ½ρ Cd a |u|³`
+/// over the canopy computed from the flume's own (interpolated) velocity field (issue 14 item 4),
+/// and moving the canopy top by dp/2 relative to the particle rows (2.8 dp) changes that ratio by
+/// less than 3 % — the canopy's drag does not depend on where the rows fall.
+#[test]
+fn thin_canopy_receives_the_drag_work_of_its_flow() {
+    let dp = 0.02;
+    let mut ratios = Vec::new();
+    for top in [2.3, 2.8] {
+        let text = format!(
+            r#"
+            [flume]
+            length = 3.0
+            depth = 0.2
+            damping = {{ x_start = 2.4 }}
+            beach = [{{ x_start = 1.0, slope = 0.05 }}]
+            [particles]
+            dp = {dp}
+            [numerics]
+            coefsound = 10.0
+            [wavemaker]
+            kind = "regular"
+            height = 0.03
+            period = 1.2
+            ramp = 1.2
+            [run]
+            duration = 6.0
+            [[vegetation]]
+            x_start = 1.2
+            x_end = 2.0
+            height = {hc}
+            n = 1000.0
+            b = 0.005
+            cd = 1.0
+            [[gauges]]
+            name = "veg"
+            kind = "drag_power"
+            patch = 0
+            "#,
+            hc = top * dp
+        );
+        let case = meadow::case::CaseFile::from_toml(&text)
+            .unwrap()
+            .validate("thin_canopy")
+            .unwrap();
+        let dir = std::env::temp_dir().join(format!("meadow_thin_canopy_{top}"));
+        let opts = meadow::sph::RunOptions {
+            quiet: true,
+            ..Default::default()
+        };
+        meadow::sph::run_case(&case, &dir, &opts).unwrap();
+        let (p, f) = mean_drag_power(&dir, "veg", 3.0);
+        eprintln!(
+            "canopy {top} dp: drag power on particles {p:.4e} W/m, field {f:.4e} W/m, ratio {:.4}",
+            p / f
+        );
+        assert!(
+            f > 0.0 && (p / f - 1.0).abs() < 0.10,
+            "canopy {top} dp: {p} vs {f}"
+        );
+        ratios.push(p / f);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    assert!(
+        (ratios[1] / ratios[0] - 1.0).abs() < 0.03,
+        "ratios {ratios:?}"
+    );
+}

@@ -15,6 +15,18 @@ pub enum GaugeKind {
     Column,
     /// Horizontal and vertical velocity at (x, z) [m/s].
     Velocity,
+    /// The power the drag of vegetation patch `patch` takes from the flow [W per m of flume
+    /// width], twice: as the solver applies it to the particles, and as the integral of
+    /// `ρ C |u|³` over the canopy of the interpolated velocity field (`crate::sph::gauges`).
+    #[serde(rename = "drag_power")]
+    DragPower,
+}
+
+impl GaugeKind {
+    /// Whether the gauge reads a free-surface elevation.
+    pub fn is_elevation(self) -> bool {
+        matches!(self, GaugeKind::Elevation | GaugeKind::Column)
+    }
 }
 
 fn default_kind() -> GaugeKind {
@@ -27,14 +39,19 @@ fn default_kind() -> GaugeKind {
 pub struct GaugeFile {
     /// Column name in `gauges.csv`.
     pub name: String,
-    /// Distance from the paddle's mean position [m].
-    pub x: f64,
+    /// Distance from the paddle's mean position [m] (not for `drag_power`).
+    #[serde(default)]
+    pub x: Option<f64>,
     /// Height above the still-water level for velocity probes [m] (negative below SWL).
     #[serde(default)]
     pub z: Option<f64>,
-    /// `column` (default; mass column), `elevation` (DualSPHysics' SWL method) or `velocity`.
+    /// `column` (default; mass column), `elevation` (DualSPHysics' SWL method), `velocity` or
+    /// `drag_power`.
     #[serde(default = "default_kind")]
     pub kind: GaugeKind,
+    /// The vegetation patch of a `drag_power` gauge (0-based, in the order of `[[vegetation]]`).
+    #[serde(default)]
+    pub patch: Option<usize>,
 }
 
 /// A validated gauge.
@@ -48,12 +65,51 @@ pub struct Gauge {
     pub z: f64,
     /// Kind.
     pub kind: GaugeKind,
+    /// The vegetation patch of a `drag_power` gauge.
+    pub patch: usize,
 }
 
 impl GaugeFile {
-    /// Check the gauge lies inside the flume.
-    pub fn validate(&self, i: usize, flume: &Flume) -> Result<Gauge, CaseError> {
-        let x = check_range(&format!("gauges[{i}].x"), self.x, 0.0, flume.length, "m")?;
+    /// Check the gauge lies inside the flume (`patches`: the case's vegetation patches).
+    pub fn validate(&self, i: usize, flume: &Flume, patches: usize) -> Result<Gauge, CaseError> {
+        if self.kind == GaugeKind::DragPower {
+            let patch = self.patch.ok_or_else(|| {
+                CaseError::new(
+                    &format!("gauges[{i}].patch"),
+                    "missing",
+                    "a drag_power gauge names its patch",
+                )
+            })?;
+            if patch >= patches {
+                return Err(CaseError::new(
+                    &format!("gauges[{i}].patch"),
+                    patch,
+                    format!("the case has {patches} vegetation patches (0-based index)"),
+                ));
+            }
+            return Ok(Gauge {
+                name: self.name.clone(),
+                x: 0.0,
+                z: 0.0,
+                kind: self.kind,
+                patch,
+            });
+        }
+        if self.patch.is_some() {
+            return Err(CaseError::new(
+                &format!("gauges[{i}].patch"),
+                self.patch.unwrap_or(0),
+                "only a drag_power gauge takes a patch",
+            ));
+        }
+        let x = self.x.ok_or_else(|| {
+            CaseError::new(
+                &format!("gauges[{i}].x"),
+                "missing",
+                "the gauge's position [m]",
+            )
+        })?;
+        let x = check_range(&format!("gauges[{i}].x"), x, 0.0, flume.length, "m")?;
         let z = match self.z {
             Some(z) => check_range(
                 &format!("gauges[{i}].z"),
@@ -69,6 +125,7 @@ impl GaugeFile {
             x,
             z,
             kind: self.kind,
+            patch: 0,
         })
     }
 }

@@ -13,6 +13,7 @@
 
 pub mod flume;
 pub mod gauges;
+pub mod limits;
 pub mod vegetation;
 pub mod wavemaker;
 
@@ -132,6 +133,8 @@ pub struct Case {
     pub output: flume::Output,
     /// Run control.
     pub run: flume::Run,
+    /// What runs but badly ([`limits`]: a wave too short for dp, a gauge in the damping zone).
+    pub warnings: Vec<String>,
 }
 
 /// Errors of [`load`]: the file cannot be read, is not valid TOML for a case, or a value is out
@@ -186,7 +189,7 @@ impl CaseFile {
             .gauges
             .iter()
             .enumerate()
-            .map(|(i, g)| g.validate(i, &flume))
+            .map(|(i, g)| g.validate(i, &flume, self.vegetation.len()))
             .collect::<Result<Vec<_>, _>>()?;
         let vegetation = self
             .vegetation
@@ -196,7 +199,7 @@ impl CaseFile {
             .collect::<Result<Vec<_>, _>>()?;
         let output = self.output.validate()?;
         let run = self.run.validate()?;
-        Ok(Case {
+        let mut case = Case {
             name: self
                 .name
                 .clone()
@@ -209,7 +212,10 @@ impl CaseFile {
             vegetation,
             output,
             run,
-        })
+            warnings: Vec::new(),
+        };
+        case.warnings = limits::check(&case)?;
+        Ok(case)
     }
 }
 

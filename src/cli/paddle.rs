@@ -78,11 +78,7 @@ fn write_paddle(path: &Path, paddle: &Paddle, t: &[f64]) -> anyhow::Result<()> {
 fn write_target(path: &Path, c: &case::Case, paddle: &Paddle, t: &[f64]) -> anyhow::Result<()> {
     let mut xs = vec![0.0];
     let mut names = vec!["paddle".to_string()];
-    for g in c
-        .gauges
-        .iter()
-        .filter(|g| g.kind != case::gauges::GaugeKind::Velocity)
-    {
+    for g in c.gauges.iter().filter(|g| g.kind.is_elevation()) {
         xs.push(g.x);
         names.push(g.name.clone());
     }

@@ -71,6 +71,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let file = CaseFile::from_toml(&text).map_err(|e| anyhow::anyhow!("case file: {e}"))?;
     let case = file.validate(&name)?;
+    for w in &case.warnings {
+        eprintln!("warning: {w}");
+    }
     if !resume {
         std::fs::create_dir_all(&out)
             .with_context(|| format!("cannot create {}", out.display()))?;

@@ -28,6 +28,11 @@
 //!   which depends on how the surface particles are packed: on a flowing regular wave at h/dp 12
 //!   it read the fundamental 3.0 % above the mass column (DBC walls, coefh 1.5), while both read
 //!   an ordered Airy particle field to 1 % (`tests/flume.rs`).
+//! * Drag power of a vegetation patch (`kind = "drag_power"`): the rate at which the canopy's
+//!   drag takes energy from the flow, summed over the particles as the solver applies it and
+//!   integrated over the canopy from the interpolated velocity field; their ratio says whether
+//!   the particles receive the drag work of the flow the canopy sees (a thin canopy, a few dp
+//!   tall, is the test).
 //! * Velocity at `(x, z)`: the Shepard-normalised interpolation
 //!   `u(r) = Σ_b V_b u_b W_b / Σ_b V_b W_b`, `V_b = m_b/ρ_b` (Shepard 1968); NaN when no fluid
 //!   particle is within 2h (a probe in air).
@@ -132,6 +137,29 @@ fn wendland_1d(q: f64) -> f64 {
     0.625 * t * t * t * (1.0 + 1.5 * q)
 }
 
+/// The drag power of vegetation patch `patch` [W/m]: on the particles, and integrated over the
+/// canopy from the Shepard-interpolated velocity field on a grid of step dp/4 (module doc of
+/// [`crate::sph::vegetation`]). Zeros without vegetation.
+pub fn drag_power(sim: &Simulation, patch: usize) -> (f64, f64) {
+    let Some(v) = &sim.vegetation else {
+        return (0.0, 0.0);
+    };
+    let p = &sim.p;
+    let nb = p.nb;
+    let on_particles = v.particle_power(
+        patch,
+        &p.x[nb..],
+        &p.z[nb..],
+        &p.u[nb..],
+        &p.w[nb..],
+        sim.par.mass,
+    );
+    let field = v.field_power(patch, sim.par.eos.rho0, 0.25 * sim.par.dp, |x, z| {
+        velocity(sim, x, z)
+    });
+    (on_particles, field)
+}
+
 /// Surge-front position [m]: the largest `x` where the kernel-summed fluid mass reaches
 /// `0.5 ρ0` at some height in `[z_lo, z_hi]` (module doc). The verticals are scanned backwards
 /// from beyond the foremost particle in steps of dp/4, each in steps of dp/4; the crossing is
@@ -189,6 +217,10 @@ pub fn columns(gauges: &[Gauge]) -> Vec<String> {
                 c.push(format!("{}_u", g.name));
                 c.push(format!("{}_w", g.name));
             }
+            GaugeKind::DragPower => {
+                c.push(format!("{}_particles", g.name));
+                c.push(format!("{}_field", g.name));
+            }
         }
     }
     c
@@ -206,6 +238,11 @@ pub fn sample(sim: &Simulation, flume: &Flume, gauges: &[Gauge]) -> Vec<f64> {
                 let (u, w) = velocity(sim, g.x, g.z + flume.depth);
                 v.push(u);
                 v.push(w);
+            }
+            GaugeKind::DragPower => {
+                let (a, b) = drag_power(sim, g.patch);
+                v.push(a);
+                v.push(b);
             }
         }
     }

@@ -629,6 +629,25 @@ impl Simulation {
         }
         self.fout = fout;
         self.bdrho = bdrho;
+        self.added_mass();
+    }
+
+    /// Divide the fluid's accelerations inside a canopy by its added-mass factors (the Morison
+    /// inertia of [`super::vegetation`]).
+    fn added_mass(&mut self) {
+        let Some(v) = self.vegetation.as_ref().filter(|v| v.has_inertia()) else {
+            return;
+        };
+        let nb = self.p.nb;
+        let (x, z) = (&self.p.x[nb..], &self.p.z[nb..]);
+        (x, z, &mut self.fout[..])
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .for_each(|(x, z, o)| {
+                let (fx, fz) = v.inertia_factors(*x, *z);
+                o.ax /= fx;
+                o.az /= fz;
+            });
     }
 
     /// The walls' state for a force evaluation: with mDBC each boundary particle's density

@@ -27,10 +27,12 @@
 //! `du/dt = −C u|u|`, whose exact solution is `u(t) = u0/(1 + C u0 t)` (the channel test).
 //!
 //! **Inertia.** With `cm > 0` the Morison inertia (added mass) of the stems enters as SWASH's
-//! `cvegu(:,:,2) = cm (π/4) Σ N b²` factor `(1 + M)` on the time derivative; here it divides the
-//! drag deceleration. The solver's other accelerations are already in `u` when [`VegetationDrag::apply`]
-//! runs; a solver that wants the added mass on them as well divides its acceleration inside the
-//! canopy by [`VegetationDrag::inertia_factor`] (not done by `apply`).
+//! `cvegu(:,:,2) = cm (π/4) Σ N b²` factor `(1 + M)` on the time derivative of the momentum
+//! equation (Suzuki et al. 2019): `(1 + M) du/dt = a − C u|u|`, with `a` every other acceleration
+//! (pressure, gravity, viscosity). The solver divides `a` by `1 + M` inside the canopy
+//! ([`VegetationDrag::inertia_factors`], at each force evaluation: horizontal component always,
+//! vertical with `drag_on_vertical`, as the drag), and this hook divides the drag deceleration by
+//! it; in still water `a = 0` and nothing changes.
 //!
 //! **Particle cells.** Each fluid particle carries the fluid of a `dp × dp` cell around it, so
 //! it feels the drag times the fraction of that cell inside the canopy, `f = f_x f_z`, with `f_x`
@@ -164,6 +166,16 @@ fn layer_report(l: &Layer) -> LayerReport {
     }
 }
 
+/// `|u_x|³`, or `|U|³` with drag on the vertical velocity too.
+#[inline]
+fn cube_speed(vertical: bool, u: f64, w: f64) -> f64 {
+    if vertical {
+        (u * u + w * w).powf(1.5)
+    } else {
+        (u * u).abs() * u.abs()
+    }
+}
+
 /// The fraction of the interval `[c − d, c + d]` inside `[lo, hi)`; for `d = 0`, whether `c`
 /// lies in it (1 or 0).
 #[inline]
@@ -269,10 +281,114 @@ impl VegetationDrag {
         (ch, cv, m)
     }
 
-    /// The added-mass factor `1 + M` at (x, z) (1 outside the canopy), for a solver that applies
-    /// the stems' inertia to its other accelerations (module doc).
-    pub fn inertia_factor(&self, x: f64, z: f64) -> f64 {
-        1.0 + self.coefficients(x, z).2
+    /// The drag coefficient `Σ f C` of patch `k` at (x, z) (the cell fraction `f` inside each
+    /// layer; module doc).
+    fn patch_coefficient(&self, k: usize, x: f64, z: f64) -> f64 {
+        let p = &self.patches[k];
+        let d = self.half;
+        let fx = inside(x, d, p.x_start, p.x_end);
+        if fx == 0.0 {
+            return 0.0;
+        }
+        let s = z - (self.bed)(x);
+        p.layers
+            .iter()
+            .map(|l| fx * inside(s, d, l.z_min, l.z_max) * l.c)
+            .sum()
+    }
+
+    /// The power [W per m of width] the drag of patch `k` takes from fluid particles of mass `m`
+    /// at (`x`, `z`) with velocities (`u`, `w`): `Σ m C |u|³` (`|u_x|³`, or `|U|³` with
+    /// `drag_on_vertical`), the rate of the module doc's term before its linearisation; summed in
+    /// index order.
+    pub fn particle_power(
+        &self,
+        k: usize,
+        x: &[f64],
+        z: &[f64],
+        u: &[f64],
+        w: &[f64],
+        m: f64,
+    ) -> f64 {
+        let p = &self.patches[k];
+        let (lo, hi) = (p.x_start - self.half, p.x_end + self.half);
+        let mut sum = 0.0;
+        for i in 0..x.len() {
+            if x[i] <= lo || x[i] >= hi {
+                continue;
+            }
+            let c = self.patch_coefficient(k, x[i], z[i]);
+            if c > 0.0 {
+                sum += m * c * cube_speed(p.vertical, u[i], w[i]);
+            }
+        }
+        sum
+    }
+
+    /// The power [W per m of width] of patch `k`'s drag integrated over its canopy from a
+    /// velocity field, `∫ ρ C |u|³ dA` (the midpoint rule on a grid of step ≤ `step` fitted to
+    /// each layer and to the patch's length; `velocity(x, z)` may return NaN where there is no
+    /// water, which counts as no flow).
+    pub fn field_power(
+        &self,
+        k: usize,
+        rho: f64,
+        step: f64,
+        velocity: impl Fn(f64, f64) -> (f64, f64),
+    ) -> f64 {
+        let p = &self.patches[k];
+        let nx = ((p.x_end - p.x_start) / step).ceil().max(1.0) as usize;
+        let dx = (p.x_end - p.x_start) / nx as f64;
+        let mut sum = 0.0;
+        for l in &p.layers {
+            let nz = ((l.z_max - l.z_min) / step).ceil().max(1.0) as usize;
+            let dz = (l.z_max - l.z_min) / nz as f64;
+            for i in 0..nx {
+                let x = p.x_start + (i as f64 + 0.5) * dx;
+                let bed = (self.bed)(x);
+                for j in 0..nz {
+                    let (u, w) = velocity(x, bed + l.z_min + (j as f64 + 0.5) * dz);
+                    let q = cube_speed(p.vertical, u, w);
+                    if q.is_finite() {
+                        sum += rho * l.c * q * dx * dz;
+                    }
+                }
+            }
+        }
+        sum
+    }
+
+    /// Whether any layer has an added mass (`cm > 0`).
+    pub fn has_inertia(&self) -> bool {
+        self.patches
+            .iter()
+            .any(|p| p.layers.iter().any(|l| l.m > 0.0))
+    }
+
+    /// The added-mass factors `(1 + M_x, 1 + M_z)` at (x, z) for the horizontal and the vertical
+    /// acceleration: `M_x` of every patch, `M_z` of those with `drag_on_vertical` (1 outside the
+    /// canopy; module doc, *Inertia*).
+    pub fn inertia_factors(&self, x: f64, z: f64) -> (f64, f64) {
+        let (mut mx, mut mz) = (0.0, 0.0);
+        let d = self.half;
+        if x + d <= self.x_lo || x - d >= self.x_hi {
+            return (1.0, 1.0);
+        }
+        let s = z - (self.bed)(x);
+        for p in &self.patches {
+            let fx = inside(x, d, p.x_start, p.x_end);
+            if fx == 0.0 {
+                continue;
+            }
+            for l in &p.layers {
+                let m = fx * inside(s, d, l.z_min, l.z_max) * l.m;
+                mx += m;
+                if p.vertical {
+                    mz += m;
+                }
+            }
+        }
+        (1.0 + mx, 1.0 + mz)
     }
 
     /// Apply the semi-implicit drag for one step `dt` to the fluid particles at (`x`, `z`) with
@@ -534,8 +650,10 @@ mod tests {
         let (mut u, mut w) = (vec![0.3], vec![0.0]);
         drag.apply(&[11.0], &[0.1], &mut u, &mut w, 0.01);
         assert!((u[0] - 0.3 / (1.0 + 0.01 * c * 0.3 / (1.0 + m))).abs() < 1e-16);
-        assert!((drag.inertia_factor(11.0, 0.1) - (1.0 + m)).abs() < 1e-16);
-        assert_eq!(drag.inertia_factor(11.0, 0.2), 1.0);
+        let (fx, fz) = drag.inertia_factors(11.0, 0.1);
+        assert!((fx - (1.0 + m)).abs() < 1e-16);
+        assert_eq!(fz, 1.0, "horizontal-only patch: no vertical added mass");
+        assert_eq!(drag.inertia_factors(11.0, 0.2), (1.0, 1.0));
     }
 
     /// Same input → same bits, whether applied to the whole set or chunk by chunk (as two threads

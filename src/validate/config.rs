@@ -84,7 +84,8 @@ pub struct GaugeInfo {
     pub name: String,
     /// Position [m] (`None` if an override computes it).
     pub x: Option<f64>,
-    /// A velocity probe (columns `name_u`, `name_w`), not an elevation gauge.
+    /// A velocity probe (columns `name_u`, `name_w`) or a drag-power gauge, not an elevation
+    /// gauge.
     pub velocity: bool,
 }
 
@@ -615,7 +616,10 @@ fn gauges_of(case: &toml::Value) -> Result<Vec<GaugeInfo>, String> {
             let x = g
                 .get("x")
                 .and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)));
-            let velocity = g.get("kind").and_then(|k| k.as_str()) == Some("velocity");
+            let velocity = matches!(
+                g.get("kind").and_then(|k| k.as_str()),
+                Some("velocity" | "drag_power")
+            );
             Ok(GaugeInfo {
                 name: name.to_string(),
                 x,
@@ -778,7 +782,7 @@ impl Scope<'_> {
         })?;
         if g.velocity {
             return Err(format!(
-                "gauge `{name}` of run `{run}` is a velocity probe; this needs an elevation gauge"
+                "gauge `{name}` of run `{run}` is not an elevation gauge (a velocity probe or drag power); this needs one"
             ));
         }
         Ok(name)

@@ -13,7 +13,6 @@ use super::evaluate::{run_name, Ctx};
 use super::plan::Instance;
 use super::quantity::{Gauges, Quantity, Reference};
 use super::record::RunResult;
-use crate::case::gauges::GaugeKind;
 use crate::plot::validation::{self as plot, Curve};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -42,7 +41,7 @@ pub fn run_figures(ctx: &Ctx, name: &str, r: &RunResult) -> Result<(), DynErr> {
         .case
         .gauges
         .iter()
-        .filter(|g| g.kind != GaugeKind::Velocity && r.record.columns.contains_key(&g.name))
+        .filter(|g| g.kind.is_elevation() && r.record.columns.contains_key(&g.name))
         .map(|g| g.name.as_str())
         .collect();
     let (t0, t1) = ctx.window(r);
@@ -138,7 +137,7 @@ pub fn heights_along_flume(
             .case
             .gauges
             .iter()
-            .filter(|g| g.kind != GaugeKind::Velocity)
+            .filter(|g| g.kind.is_elevation())
             .filter_map(|g| Some((g.x, ctx.hrms(r, &g.name).ok().filter(|h| h.is_finite())?)))
             .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));

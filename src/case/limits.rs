@@ -1,0 +1,170 @@
+//! Physical and numerical limits of a case, checked after its sections are valid: waves that
+//! would break at the paddle and paddle strokes beyond the flume are refused; waves too short
+//! for the resolution and gauges inside the damping zone are run with a warning.
+//!
+//! * Breaking: Miche (1944) `H/L ≤ 0.142 tanh kh` (the steepness limit, deep water 1/7, Michell
+//!   1893) and McCowan (1894) `H/h ≤ 0.78` (the solitary-wave limit, shallow water). A regular
+//!   wave's H, an irregular sea's Hs at its peak period, is checked at the paddle's depth.
+//! * Stroke: the piston amplitude `S/2 = H/(2 F)` with Biésel's transfer function `F = H/S`
+//!   (Biésel & Suquet 1951) must be less than half the flume length (an irregular sea: `Hs` at
+//!   `Tp`, as a representative stroke); beyond that the piston sweeps the flume.
+//! * Resolution: a wavelength under 25 dp is warned. At h/dp 12 with the default numerics the
+//!   bare-flume loss of a regular wave is ~0.3 %/m at L = 110 dp (T 2 s, h 0.4 m), and grows as
+//!   the kernel (support 5.7 dp) becomes a sizeable fraction of the wavelength.
+//! * Gauges: an elevation gauge or velocity probe inside the damping zone reads waves the zone is
+//!   removing.
+use super::Case;
+use super::CaseError;
+use crate::theory::dispersion::{biesel, wavenumber};
+use std::f64::consts::PI;
+
+/// Miche's steepness coefficient `H/L ≤ 0.142 tanh kh`.
+pub const MICHE: f64 = 0.142;
+/// McCowan's depth-limited ratio `H/h ≤ 0.78`.
+pub const MCCOWAN: f64 = 0.78;
+/// The shortest wavelength run without a warning, in particle spacings.
+pub const MIN_WAVELENGTH_DP: f64 = 25.0;
+
+/// The largest height a wave of period `period` can have in depth `depth` (the smaller of the
+/// Miche and McCowan limits) [m].
+pub fn breaking_height(period: f64, depth: f64) -> f64 {
+    let k = wavenumber(2.0 * PI / period, depth);
+    let miche = MICHE * (k * depth).tanh() * 2.0 * PI / k;
+    miche.min(MCCOWAN * depth)
+}
+
+/// Errors for what cannot run, warnings for what runs badly (module doc).
+pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
+    let depth = case.flume.depth;
+    let wm = &case.wavemaker;
+    let (field, height, period) = match (wm.height(), wm.period(), wm.hs(), wm.tp()) {
+        (Some(h), Some(t), _, _) => ("wavemaker.height", h, t),
+        (_, _, Some(hs), Some(tp)) => ("wavemaker.hs", hs, tp),
+        _ => return Ok(Vec::new()),
+    };
+    let hb = breaking_height(period, depth);
+    if height > hb {
+        return Err(CaseError::new(
+            field,
+            height,
+            format!(
+                "breaks at the paddle: at most {hb:.4} m for T = {period} s in h = {depth} m \
+                 (Miche H/L ≤ 0.142 tanh kh, McCowan H/h ≤ 0.78)"
+            ),
+        ));
+    }
+    let k = wavenumber(2.0 * PI / period, depth);
+    let half_stroke = height / (2.0 * biesel(k * depth));
+    if half_stroke >= 0.5 * case.flume.length {
+        return Err(CaseError::new(
+            field,
+            height,
+            format!(
+                "needs a piston amplitude of {half_stroke:.3} m (Biésel), beyond half the flume \
+                 length {} m",
+                case.flume.length
+            ),
+        ));
+    }
+    let mut warnings = Vec::new();
+    let wavelength = 2.0 * PI / k;
+    let dp = case.particles.dp;
+    if wavelength < MIN_WAVELENGTH_DP * dp {
+        warnings.push(format!(
+            "wavemaker period {period} s: wavelength {wavelength:.3} m is {:.1} dp, under \
+             {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): expect the wave to be damped \
+             strongly along the flume",
+            wavelength / dp
+        ));
+    }
+    if let Some(d) = &case.flume.damping {
+        for g in case
+            .gauges
+            .iter()
+            .filter(|g| g.kind != super::gauges::GaugeKind::DragPower)
+        {
+            if g.x >= d.x_start {
+                warnings.push(format!(
+                    "gauge `{}` at x = {} m is inside the damping zone (from {} m): it reads \
+                     waves the zone is removing",
+                    g.name, g.x, d.x_start
+                ));
+            }
+        }
+    }
+    Ok(warnings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deep water: Miche's limit is 1/7 of the wavelength times 0.142·7 ≈ 0.994, i.e. H/L → 0.142;
+    /// shallow water: McCowan's 0.78 h.
+    #[test]
+    fn breaking_limits_in_deep_and_shallow_water() {
+        let (t, h) = (1.0, 5.0);
+        let l = 9.81 * t * t / (2.0 * PI);
+        assert!((breaking_height(t, h) / l - MICHE).abs() < 1e-4);
+        assert!((breaking_height(20.0, 0.5) - MCCOWAN * 0.5).abs() < 1e-12);
+    }
+
+    fn case(extra: &str, wave: &str) -> Result<Case, String> {
+        let text = format!(
+            "[flume]\nlength = 10.0\ndepth = 0.5\ndamping = {{ x_start = 7.0 }}\n[particles]\ndp = 0.025\n\
+             [wavemaker]\n{wave}\n{extra}"
+        );
+        super::super::CaseFile::from_toml(&text)
+            .map_err(|e| e.to_string())?
+            .validate("t")
+            .map_err(|e| e.to_string())
+    }
+
+    /// A 0.6 m wave in 0.5 m of water, and a sea whose Hs breaks, are refused naming the field,
+    /// value and limit; an ordinary wave passes without warnings.
+    #[test]
+    fn breaking_waves_are_refused() {
+        let e = case("", "kind = \"regular\"\nheight = 0.6\nperiod = 2.0").unwrap_err();
+        assert!(
+            e.contains("wavemaker.height") && e.contains("0.6") && e.contains("breaks"),
+            "{e}"
+        );
+        let e = case("", "kind = \"irregular\"\nhs = 0.3\ntp = 1.0").unwrap_err();
+        assert!(e.contains("wavemaker.hs") && e.contains("Miche"), "{e}");
+        let c = case("", "kind = \"regular\"\nheight = 0.05\nperiod = 1.5").unwrap();
+        assert!(check(&c).unwrap().is_empty());
+    }
+
+    /// A wavelength under 25 dp and a gauge in the damping zone are warned, naming the values.
+    #[test]
+    fn short_waves_and_gauges_in_the_damping_zone_are_warned() {
+        let c = case(
+            "[[gauges]]\nname = \"far\"\nx = 8.0\n",
+            "kind = \"regular\"\nheight = 0.01\nperiod = 0.5",
+        )
+        .unwrap();
+        let w = check(&c).unwrap();
+        assert!(
+            w.iter().any(|w| w.contains("0.5 s") && w.contains("dp")),
+            "{w:?}"
+        );
+        assert!(
+            w.iter()
+                .any(|w| w.contains("`far`") && w.contains("damping")),
+            "{w:?}"
+        );
+    }
+
+    /// A long, high wave in a short flume needs a stroke beyond half the flume: refused.
+    #[test]
+    fn strokes_beyond_the_flume_are_refused() {
+        let text = "[flume]\nlength = 1.0\ndepth = 0.5\n[particles]\ndp = 0.025\n\
+                    [wavemaker]\nkind = \"regular\"\nheight = 0.3\nperiod = 20.0\n";
+        let e = super::super::CaseFile::from_toml(text)
+            .unwrap()
+            .validate("t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("piston amplitude"), "{e}");
+    }
+}
