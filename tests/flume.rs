@@ -581,6 +581,26 @@ fn default_and_bench_cases_validate() {
     );
 }
 
+/// The validation-numerics bench case (`meadow bench --preset validation`) runs the case
+/// defaults with coefsound 10, as the validation cases do, at h/dp 12.
+#[test]
+fn validation_bench_case_has_the_validation_numerics() {
+    let b = meadow::sph::validation_bench_case(meadow::sph::VALIDATION_BENCH_DP).unwrap();
+    let defaults = CaseFile::from_toml(
+        &meadow::sph::run::VALIDATION_BENCH_CASE
+            .replace("DP", "0.02")
+            .replace("coefsound = 10.0", ""),
+    )
+    .unwrap()
+    .validate("defaults")
+    .unwrap()
+    .numerics;
+    let mut want = defaults.clone();
+    want.coefsound = 10.0;
+    assert_eq!(format!("{:?}", b.numerics), format!("{want:?}"));
+    assert!((b.flume.depth / b.particles.dp - 12.0).abs() < 1e-9);
+}
+
 /// Moves the fluid particles of `sim` so that column `x_i` holds the lattice column whose
 /// material surface (top particle + dp/2) is at `depth + eta(x_i)` exactly; particles left over
 /// are parked at `x_park` (the gauges are only evaluated, the state is never stepped).

@@ -1,16 +1,24 @@
-//! `meadow bench [--dp D] [--json] [--threads N]`: the standard throughput case (a 10 m × 0.5 m
-//! second-order JONSWAP flume, the case meadow is compared with DualSPHysics on), run without
-//! output files; reports particle-steps per second.
-use crate::sph::{bench_case, simulation_for};
+//! `meadow bench [--preset standard|validation] [--dp D] [--json] [--threads N]`: a throughput
+//! case run without output files; reports particle-steps per second. `standard` (the default) is
+//! the 10 m × 0.5 m second-order JONSWAP flume with DualSPHysics' numerics, the case meadow is
+//! compared with DualSPHysics on; `validation` is ~8,000 particles of regular waves with the
+//! numerics the validation cases run (mDBC free-slip walls, coefh 2.0, coefsound 10).
+use crate::case::Case;
+use crate::sph::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
 use std::process::ExitCode;
 use std::time::Instant;
 
 /// Arguments of `meadow bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Particle spacing [m] (0.02 or 0.01 are the reference figures).
-    #[arg(long, default_value_t = 0.02)]
-    pub dp: f64,
+    /// Which case: `standard` (DualSPHysics' numerics) or `validation` (the case defaults with
+    /// coefsound 10).
+    #[arg(long, value_enum, default_value_t = Preset::Standard)]
+    pub preset: Preset,
+    /// Particle spacing [m] (standard: 0.02 by default, 0.02 or 0.01 are the reference figures;
+    /// validation: 0.4/12 m by default, h/dp 12).
+    #[arg(long)]
+    pub dp: Option<f64>,
     /// Worker threads.
     #[arg(long, default_value_t = 2)]
     pub threads: usize,
@@ -20,15 +28,56 @@ pub struct Args {
     /// Stop after this many steps (e.g. 3000 for the dp = 0.01 reference figure).
     #[arg(long)]
     pub max_steps: Option<u64>,
-    /// Print JSON (`particles, steps, simulated_seconds, wall_seconds, particle_steps_per_second,
+    /// Print JSON (`preset, dp, particles, steps, simulated_seconds, wall_seconds, particle_steps_per_second,
     /// threads`).
     #[arg(long)]
     pub json: bool,
 }
 
+/// The benchmark cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// 10 m × 0.5 m JONSWAP flume, DBC walls, coefh 1.0, coefsound 20 (DualSPHysics' numerics).
+    Standard,
+    /// 14 m × 0.4 m regular-wave flume, the case defaults (mDBC free slip, coefh 2.0) with
+    /// coefsound 10.
+    Validation,
+}
+
+impl Preset {
+    /// The option value naming the case.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Standard => "standard",
+            Preset::Validation => "validation",
+        }
+    }
+
+    /// The default spacing [m].
+    pub fn default_dp(self) -> f64 {
+        match self {
+            Preset::Standard => 0.02,
+            Preset::Validation => VALIDATION_BENCH_DP,
+        }
+    }
+
+    /// The case at spacing `dp`.
+    pub fn case(self, dp: f64) -> Result<Case, String> {
+        match self {
+            Preset::Standard => bench_case(dp),
+            Preset::Validation => validation_bench_case(dp),
+        }
+    }
+}
+
 /// The measured figures.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BenchResult {
+    /// The case.
+    pub preset: Preset,
+    /// Spacing [m].
+    pub dp: f64,
     /// Particles.
     pub particles: usize,
     /// Steps.
@@ -43,8 +92,10 @@ pub struct BenchResult {
     pub threads: usize,
 }
 
-/// Run the bench case at `dp` for `duration` simulated seconds (or `max_steps`) on `threads`.
+/// Run the `preset` case at `dp` for `duration` simulated seconds (or `max_steps`) on
+/// `threads`.
 pub fn measure(
+    preset: Preset,
     dp: f64,
     threads: usize,
     duration: f64,
@@ -59,7 +110,7 @@ pub fn measure(
     if !(duration.is_finite() && duration > 0.0) {
         anyhow::bail!("option --duration = {duration}: must be > 0");
     }
-    let mut case = bench_case(dp).map_err(anyhow::Error::msg)?;
+    let mut case = preset.case(dp).map_err(anyhow::Error::msg)?;
     case.run.duration = duration;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -72,6 +123,8 @@ pub fn measure(
         }
         let wall = start.elapsed().as_secs_f64();
         Ok(BenchResult {
+            preset,
+            dp,
             particles: sim.len(),
             steps: sim.clock.step,
             simulated_seconds: sim.clock.t,
@@ -84,13 +137,14 @@ pub fn measure(
 
 /// Run `meadow bench`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let r = measure(args.dp, args.threads, args.duration, args.max_steps)?;
+    let dp = args.dp.unwrap_or(args.preset.default_dp());
+    let r = measure(args.preset, dp, args.threads, args.duration, args.max_steps)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
         println!(
-            "bench dp = {}: {} particles, {} steps, {:.3} s simulated, {:.2} s wall, {:.3e} particle-steps/s on {} threads",
-            args.dp, r.particles, r.steps, r.simulated_seconds, r.wall_seconds, r.particle_steps_per_second, r.threads
+            "bench {} dp = {}: {} particles, {} steps, {:.3} s simulated, {:.2} s wall, {:.3e} particle-steps/s on {} threads",
+            r.preset.name(), dp, r.particles, r.steps, r.simulated_seconds, r.wall_seconds, r.particle_steps_per_second, r.threads
         );
     }
     Ok(ExitCode::SUCCESS)

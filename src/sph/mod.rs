@@ -16,7 +16,8 @@
 //! | [`run`] | [`run_case`]: a case end to end with outputs, checkpoints and resume |
 //!
 //! Entry points: [`run_case`] (what `meadow run` and `meadow validate` call), [`bench_case`] (the
-//! standard throughput case of `meadow bench`), and [`integrator::Simulation`] for tests.
+//! standard throughput case of `meadow bench`), [`validation_bench_case`] (its validation-numerics
+//! preset), and [`integrator::Simulation`] for tests.
 pub mod boundary;
 pub mod eos;
 pub mod gauges;
@@ -28,4 +29,7 @@ pub mod run;
 pub mod terms;
 pub mod vegetation;
 
-pub use run::{bench_case, run_case, simulation_for, RunError, RunOptions, RunSummary};
+pub use run::{
+    bench_case, run_case, simulation_for, validation_bench_case, RunError, RunOptions, RunSummary,
+    VALIDATION_BENCH_DP,
+};

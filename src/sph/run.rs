@@ -187,6 +187,50 @@ pub fn bench_case(dp: f64) -> Result<Case, String> {
     file.validate("bench").map_err(|e| e.to_string())
 }
 
+/// The validation-numerics throughput case (`meadow bench --preset validation`): what the
+/// validation runs cost per particle-step. The case defaults (mDBC walls with free slip,
+/// coefh 2.0, Fourtakas diffusion) with coefsound 10, as in the validation cases; second-order
+/// regular waves H 0.06 m, T 2 s in 0.4 m of water at h/dp 12 (regular_generation's first run)
+/// on a 14 m flume with damping from 10 m: about 8,000 particles. `DP` is replaced by the
+/// spacing.
+pub const VALIDATION_BENCH_CASE: &str = r#"
+name = "bench_validation"
+[flume]
+length = 14.0
+depth = 0.4
+damping = { x_start = 10.0 }
+[particles]
+dp = DP
+[numerics]
+coefsound = 10.0
+[wavemaker]
+kind = "regular"
+order = 2
+height = 0.06
+period = 2.0
+ramp = 1.0
+[[gauges]]
+name = "c2"
+x = 2.0
+[[gauges]]
+name = "c4"
+x = 4.0
+[output]
+gauge_interval = 0.02
+[run]
+duration = 2.0
+"#;
+
+/// The spacing of [`VALIDATION_BENCH_CASE`] (h/dp = 12) [m].
+pub const VALIDATION_BENCH_DP: f64 = 0.4 / 12.0;
+
+/// The validation-numerics throughput case at spacing `dp` ([`VALIDATION_BENCH_CASE`]).
+pub fn validation_bench_case(dp: f64) -> Result<Case, String> {
+    let text = VALIDATION_BENCH_CASE.replace("DP", &format!("{dp:?}"));
+    let file = CaseFile::from_toml(&text).map_err(|e| e.to_string())?;
+    file.validate("bench_validation").map_err(|e| e.to_string())
+}
+
 /// Build the simulation of a case (particles, piston signal, vegetation hook).
 pub fn simulation_for(case: &Case) -> Result<Simulation, RunError> {
     let depth = case.flume.local_depth(0.0);
