@@ -38,6 +38,10 @@
 //! atomics), and the only reductions (min dt, max velocity) are min/max, which are exact and
 //! order-independent; so 1 and 2 threads give the same bits.
 use super::eos::Tait;
+use super::gather::{
+    Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc, Pair, WallAcc,
+    WallFluid,
+};
 use super::kernel::Wendland;
 use super::neighbours::{permute_range, sort_by_cell, Grid};
 use super::particles::{layout, FluidRegion, Particles, PISTON};
@@ -152,13 +156,16 @@ const CHUNK: usize = 128;
 /// Minimum items per rayon task in the element-wise loops.
 const MIN_LEN: usize = 2048;
 
-/// Forces on fluid particle (acceleration, density rate, viscous dt bound).
-#[derive(Debug, Clone, Copy, Default)]
-struct FluidOut {
-    ax: f64,
-    az: f64,
-    drho: f64,
-    visc: f64,
+/// `out[i] = f(first + i)` for every `i`, in parallel chunks of [`CHUNK`] (each entry depends only
+/// on its own index: the same bits on any number of threads).
+fn par_fill<T: Send>(out: &mut [T], first: usize, f: impl Fn(usize) -> T + Sync) {
+    out.par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(c, chunk)| {
+            for (j, o) in chunk.iter_mut().enumerate() {
+                *o = f(first + c * CHUNK + j);
+            }
+        });
 }
 
 /// What an absorbing piston carries from step to step (checkpointed).
@@ -446,9 +453,9 @@ impl Simulation {
         }
     }
 
-    /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary). Each particle gathers
-    /// over the three contiguous column ranges of its neighbour cells, boundary group then fluid
-    /// group, in index order.
+    /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary, DBC). Each particle
+    /// gathers ([`gather::Pair::gather`]) over the three contiguous column ranges of its neighbour
+    /// cells, boundary group then fluid group per column, in index order.
     fn forces(&mut self) {
         self.walls();
         self.pressures();
@@ -458,174 +465,70 @@ impl Simulation {
         if self.par.antuono {
             self.density_gradients();
         }
-        let nb = self.p.nb;
-        let n = self.p.len();
-        let par = self.par;
-        let grid = self.grid;
-        let (x, z, u, w, rho) = (&self.p.x, &self.p.z, &self.p.u, &self.p.w, &self.p.rho);
-        let (pres, irho) = (&self.pres, &self.inv_rho);
-        let (vub, vwb) = (&self.vu, &self.vw);
-        let antuono = par.antuono;
-        let grad = &self.grad;
-        let ccsph = par.ccsph;
-        let kgc = &self.kgc;
-        // The pair's corrected gradient direction [½(M_a + M_b)]⁻¹ r_ab (symmetric in a, b: the
-        // pair force stays antisymmetric); M = (xx, xz, zz).
-        let corr = |ma: [f64; 3], mb: [f64; 3], dx: f64, dz: f64| -> (f64, f64) {
-            let (axx, axz, azz) = (
-                0.5 * (ma[0] + mb[0]),
-                0.5 * (ma[1] + mb[1]),
-                0.5 * (ma[2] + mb[2]),
-            );
-            let id = 1.0 / (axx * azz - axz * axz);
-            ((azz * dx - axz * dz) * id, (axx * dz - axz * dx) * id)
-        };
-        let mdbc = par.boundary == BoundaryModel::Mdbc;
-        let (sb, sf) = (&self.start_b, &self.start_f);
-        let k = &par.kernel;
-        let m = par.mass;
-        let cv = 2.0 * par.alpha_c0_h * m;
-        let km = par.diff_k * m;
-        let fluid = |a: usize| -> FluidOut {
-            let (xa, za, ua, wa, ra, pa, ira) = (x[a], z[a], u[a], w[a], rho[a], pres[a], irho[a]);
-            // Per-particle factors of the pair terms (m_b = m for every particle).
-            let (mira, rm) = (m * ira, m * ra);
-            let ka = if ccsph { kgc[a - nb] } else { [1.0, 0.0, 1.0] };
-            let mut o = FluidOut {
-                az: -G,
-                ..Default::default()
-            };
-            let (ranges, nr) = grid.ranges(xa, za);
-            for &(lo, hi) in &ranges[..nr] {
-                // Boundary neighbours: pressure, viscosity, continuity.
-                let (s0, s1) = (sb[lo] as usize, sb[hi + 1] as usize);
-                let (xs, zs, us, ws) = (&x[s0..s1], &z[s0..s1], &u[s0..s1], &w[s0..s1]);
-                let (rs, ps, is) = (&rho[s0..s1], &pres[s0..s1], &irho[s0..s1]);
-                let (vus, vws) = (&vub[s0..s1], &vwb[s0..s1]);
-                // Re-slice to one length so that the loop needs no bounds checks.
-                let n = xs.len();
-                let (zs, us, ws, rs, ps, is) =
-                    (&zs[..n], &us[..n], &ws[..n], &rs[..n], &ps[..n], &is[..n]);
-                let (vus, vws) = (&vus[..n], &vws[..n]);
-                for j in 0..n {
-                    let (dx, dz) = (xa - xs[j], za - zs[j]);
-                    let r2 = dx * dx + dz * dz;
-                    if r2 >= k.support2 || r2 < 1e-18 {
-                        continue;
-                    }
-                    let f = k.f(r2.sqrt());
-                    // Corrected gradient direction L r_ab (the wall takes the fluid's tensor).
-                    let (cx, cz) = if ccsph {
-                        corr(ka, ka, dx, dz)
-                    } else {
-                        (dx, dz)
-                    };
-                    let dot = (ua - us[j]) * dx + (wa - ws[j]) * dz;
-                    let dotc = (ua - us[j]) * cx + (wa - ws[j]) * cz;
-                    let dotv = (ua - vus[j]) * dx + (wa - vws[j]) * dz;
-                    let inv = 1.0 / (r2 + par.eta2);
-                    let sp = f * terms::pressure::pair(mira, pa, ps[j], is[j]);
-                    let sv = f * terms::viscosity::pair(cv, dotv, inv, ra, rs[j]);
-                    o.ax += sp * cx + sv * dx;
-                    o.az += sp * cz + sv * dz;
-                    o.drho += f * terms::continuity::pair(rm, is[j], dotc);
-                    let v = (dot * inv).abs();
-                    if v > o.visc {
-                        o.visc = v;
-                    }
-                }
-                // Fluid neighbours: the same plus density diffusion.
-                let (s0, s1) = (nb + sf[lo] as usize, nb + sf[hi + 1] as usize);
-                let (xs, zs, us, ws) = (&x[s0..s1], &z[s0..s1], &u[s0..s1], &w[s0..s1]);
-                let (rs, ps, is) = (&rho[s0..s1], &pres[s0..s1], &irho[s0..s1]);
-                // Re-slice to one length so that the loop needs no bounds checks.
-                let n = xs.len();
-                let (zs, us, ws, rs, ps, is) =
-                    (&zs[..n], &us[..n], &ws[..n], &rs[..n], &ps[..n], &is[..n]);
-                for j in 0..n {
-                    let (dx, dz) = (xa - xs[j], za - zs[j]);
-                    let r2 = dx * dx + dz * dz;
-                    // r2 = 0 only for a itself (no two fluid particles coincide in a valid run).
-                    if r2 >= k.support2 || r2 == 0.0 {
-                        continue;
-                    }
-                    let f = k.f(r2.sqrt());
-                    let (cx, cz) = if ccsph {
-                        corr(ka, kgc[s0 - nb + j], dx, dz)
-                    } else {
-                        (dx, dz)
-                    };
-                    let dot = (ua - us[j]) * dx + (wa - ws[j]) * dz;
-                    let dotc = (ua - us[j]) * cx + (wa - ws[j]) * cz;
-                    let inv = 1.0 / (r2 + par.eta2);
-                    let sp = f * terms::pressure::pair(mira, pa, ps[j], is[j]);
-                    let sv = f * terms::viscosity::pair(cv, dot, inv, ra, rs[j]);
-                    o.ax += sp * cx + sv * dx;
-                    o.az += sp * cz + sv * dz;
-                    let rh_ba = par.rhoh_per_m * dz;
-                    let mut d = terms::diffusion::pair(km, ra, rs[j], is[j], rh_ba, r2, inv);
-                    if antuono {
-                        let (gb, ga) = (grad[s0 - nb + j], grad[a - nb]);
-                        let gdot = (ga.0 + gb.0) * dx + (ga.1 + gb.1) * dz;
-                        d += terms::diffusion::antuono_pair(km, is[j], gdot);
-                    }
-                    o.drho += f * (terms::continuity::pair(rm, is[j], dotc) + d);
-                    let v = (dot * inv).abs();
-                    if v > o.visc {
-                        o.visc = v;
-                    }
-                }
-            }
-            o
-        };
-        let boundary = |a: usize| -> f64 {
-            let (xa, za, ua, wa, ra) = (x[a], z[a], u[a], w[a], rho[a]);
-            let mut d = 0.0;
-            let (ranges, nr) = grid.ranges(xa, za);
-            for &(lo, hi) in &ranges[..nr] {
-                let (s0, s1) = (nb + sf[lo] as usize, nb + sf[hi + 1] as usize);
-                let (xs, zs, us, ws, is) = (
-                    &x[s0..s1],
-                    &z[s0..s1],
-                    &u[s0..s1],
-                    &w[s0..s1],
-                    &irho[s0..s1],
-                );
-                let n = xs.len();
-                let (zs, us, ws, is) = (&zs[..n], &us[..n], &ws[..n], &is[..n]);
-                for j in 0..n {
-                    let (dx, dz) = (xa - xs[j], za - zs[j]);
-                    let r2 = dx * dx + dz * dz;
-                    if r2 >= k.support2 || r2 < 1e-18 {
-                        continue;
-                    }
-                    let f = k.f(r2.sqrt());
-                    let dot = (ua - us[j]) * dx + (wa - ws[j]) * dz;
-                    d += f * terms::continuity::pair(m * ra, is[j], dot);
-                }
-            }
-            d
-        };
+        let (nb, n) = (self.p.nb, self.p.len());
         let mut fout = std::mem::take(&mut self.fout);
         fout.resize(n - nb, FluidOut::default());
-        fout.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (j, o) in chunk.iter_mut().enumerate() {
-                    *o = fluid(nb + c * CHUNK + j);
-                }
-            });
         let mut bdrho = std::mem::take(&mut self.bdrho);
         bdrho.resize(nb, 0.0);
-        if !mdbc {
-            bdrho
-                .par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(|(c, chunk)| {
-                    for (j, o) in chunk.iter_mut().enumerate() {
-                        *o = boundary(c * CHUNK + j);
-                    }
-                });
+        let (par, grid) = (self.par, self.grid);
+        let f = Fields {
+            x: &self.p.x,
+            z: &self.p.z,
+            u: &self.p.u,
+            w: &self.p.w,
+            rho: &self.p.rho,
+            pres: &self.pres,
+            irho: &self.inv_rho,
+        };
+        let c = Consts {
+            k: par.kernel,
+            m: par.mass,
+            cv: 2.0 * par.alpha_c0_h * par.mass,
+            km: par.diff_k * par.mass,
+            eta2: par.eta2,
+            rhoh_per_m: par.rhoh_per_m,
+        };
+        let (kgc, grad): (&[[f64; 3]], &[(f64, f64)]) = (
+            if par.ccsph { &self.kgc } else { &[] },
+            if par.antuono { &self.grad } else { &[] },
+        );
+        let ff = FluidFluid {
+            f,
+            c,
+            nb,
+            kgc,
+            grad,
+        };
+        let fw = FluidWall {
+            f,
+            c,
+            vu: &self.vu,
+            vw: &self.vw,
+            ccsph: par.ccsph,
+        };
+        let (sb, sf) = (&self.start_b, &self.start_f);
+        par_fill(&mut fout, nb, |a| {
+            let ka = kgc.get(a - nb).copied().unwrap_or([1.0, 0.0, 1.0]);
+            let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
+            let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
+            let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
+            for &(lo, hi) in &ranges[..nr] {
+                fw.gather(&mut acc, sb[lo] as usize..sb[hi + 1] as usize);
+                ff.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
+            }
+            acc.o
+        });
+        if par.boundary == BoundaryModel::Dbc {
+            let wf = WallFluid { f, c };
+            par_fill(&mut bdrho, 0, |a| {
+                let mut acc = WallAcc::new(&f, &c, a);
+                let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
+                for &(lo, hi) in &ranges[..nr] {
+                    let range = nb + sf[lo] as usize..nb + sf[hi + 1] as usize;
+                    wf.gather(&mut acc, range);
+                }
+                acc.drho
+            });
         }
         self.fout = fout;
         self.bdrho = bdrho;
@@ -645,29 +548,29 @@ impl Simulation {
         }
         let par = self.par;
         let grid = self.grid;
-        let k = &par.kernel;
-        let m = par.mass;
         let rho_ref = par.eos.rho0;
         let free_slip = par.slip == Slip::FreeSlip;
         let p = &self.p;
         let (x, z, u, w, rho) = (&p.x, &p.z, &p.u, &p.w, &p.rho);
         let (gdx, gdz) = (&p.gdx, &p.gdz);
         let sf = &self.start_f;
+        let gp = Ghost {
+            x,
+            z,
+            u,
+            w,
+            rho,
+            k: par.kernel,
+            m: par.mass,
+        };
         let ghost = |b: usize| -> (f64, f64, f64) {
             let (gx, gz) = (x[b] + gdx[b], z[b] + gdz[b]);
-            let mut s = super::boundary::GhostSums::default();
+            let mut acc = GhostAcc::new(gx, gz);
             let (ranges, nr) = grid.ranges(gx, gz);
             for &(lo, hi) in &ranges[..nr] {
-                for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
-                    let (dx, dz) = (gx - x[j], gz - z[j]);
-                    let r2 = dx * dx + dz * dz;
-                    if r2 >= k.support2 {
-                        continue;
-                    }
-                    let r = r2.sqrt();
-                    s.add(dx, dz, k.w(r), k.f(r), m, rho[j], u[j], w[j]);
-                }
+                gp.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
             }
+            let s = acc.s;
             let rb = s.density(gdx[b], gdz[b], rho_ref);
             let (vu, vw) = match (free_slip, s.velocity()) {
                 (true, Some((ug, wg))) => {
@@ -679,13 +582,7 @@ impl Simulation {
         };
         let mut out = std::mem::take(&mut self.ghost_out);
         out.resize(nb, (0.0, 0.0, 0.0));
-        out.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (j, o) in chunk.iter_mut().enumerate() {
-                    *o = ghost(c * CHUNK + j);
-                }
-            });
+        par_fill(&mut out, 0, ghost);
         for (b, &(r, vu, vw)) in out.iter().enumerate() {
             self.p.rho[b] = r;
             self.vu[b] = vu;
@@ -736,13 +633,7 @@ impl Simulation {
         };
         let mut kgc = std::mem::take(&mut self.kgc);
         kgc.resize(n - nb, [1.0, 0.0, 1.0]);
-        kgc.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (j, o) in chunk.iter_mut().enumerate() {
-                    *o = tensor(nb + c * CHUNK + j);
-                }
-            });
+        par_fill(&mut kgc, nb, tensor);
         self.kgc = kgc;
     }
 
@@ -787,13 +678,7 @@ impl Simulation {
         };
         let mut grad = std::mem::take(&mut self.grad);
         grad.resize(n - nb, (0.0, 0.0));
-        grad.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (j, o) in chunk.iter_mut().enumerate() {
-                    *o = gradient(nb + c * CHUNK + j);
-                }
-            });
+        par_fill(&mut grad, nb, gradient);
         self.grad = grad;
     }
 

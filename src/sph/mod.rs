@@ -11,6 +11,7 @@
 //! | [`particles`] | SoA particle arrays, the initial flume layout |
 //! | [`neighbours`] | cell-linked list (counting sort by cell), naive oracle |
 //! | [`integrator`] | [`integrator::Simulation`]: forces, time step, symplectic step, checks |
+//! | [`gather`] | the interaction loop: one gather kernel, the pair interactions as types |
 //! | [`gauges`] | SWL elevation gauges and velocity probes |
 //! | [`vegetation`] | the vegetation drag hook (issue 5) |
 //! | [`run`] | [`run_case`]: a case end to end with outputs, checkpoints and resume |
@@ -20,6 +21,7 @@
 //! preset), and [`integrator::Simulation`] for tests.
 pub mod boundary;
 pub mod eos;
+pub mod gather;
 pub mod gauges;
 pub mod integrator;
 pub mod kernel;
