@@ -29,12 +29,19 @@ pub trait Pair {
     /// The neighbours' positions.
     fn positions(&self) -> (&[f64], &[f64]);
 
+    /// The same interaction restricted to the neighbours `range`, indexed from 0: every array
+    /// sliced to `range` (so that the gather indexes them all below one length).
+    fn part(&self, range: Range<usize>) -> Self
+    where
+        Self: Sized;
+
     /// Squared distances `(lo, s2)` a neighbour interacts within: it does unless `r² ≥ s2` or
     /// `r² < lo` (the support, and the exclusion of the receiver itself; NaN interacts, so that
     /// it propagates to the stop check).
     fn window(&self) -> (f64, f64);
 
-    /// Add neighbour `j` at `(dx, dz) = r_a − r_j`, `r2 = |r_a − r_j|²`.
+    /// Add neighbour `j` (an index of a [`Pair::part`]) at `(dx, dz) = r_a − r_j`,
+    /// `r2 = |r_a − r_j|²`.
     fn add(&self, acc: &mut Self::Acc, j: usize, dx: f64, dz: f64, r2: f64);
 
     /// The receiver's position.
@@ -63,10 +70,12 @@ pub trait Pair {
 /// [`Pair::gather`] as the plain loop: each candidate in index order, tested, then added.
 #[inline(always)]
 pub fn gather_plain<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
+    let p = p.part(range);
     let (x, z) = p.positions();
+    let z = &z[..x.len()];
     let (xa, za) = P::at(acc);
     let (lo, s2) = p.window();
-    for j in range {
+    for j in 0..x.len() {
         let (dx, dz) = (xa - x[j], za - z[j]);
         let r2 = dx * dx + dz * dz;
         if !(r2 >= s2 || r2 < lo) {
@@ -85,19 +94,24 @@ pub fn gather_plain<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
 #[target_feature(enable = "avx2")]
 pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
     use std::arch::x86_64::*;
+    let p = p.part(range);
     let (x, z) = p.positions();
-    let (x, z) = (&x[range.clone()], &z[range.clone()]);
-    let z = &z[..x.len()];
+    let n = x.len();
+    let z = &z[..n];
     let (xa, za) = P::at(acc);
     let (lo, s2) = p.window();
     let (vxa, vza) = (_mm256_set1_pd(xa), _mm256_set1_pd(za));
     let (vlo, vs2) = (_mm256_set1_pd(lo), _mm256_set1_pd(s2));
     let (mut dx, mut dz, mut r2) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-    let (xs, zs) = (x.chunks_exact(4), z.chunks_exact(4));
-    let done = x.len() - xs.remainder().len();
-    for (c, (xc, zc)) in xs.zip(zs).enumerate() {
-        // SAFETY: each chunk holds four values.
-        let (vx, vz) = unsafe { (_mm256_loadu_pd(xc.as_ptr()), _mm256_loadu_pd(zc.as_ptr())) };
+    let blocks = n / 4;
+    for c in 0..blocks {
+        // SAFETY: 4c + 3 < n.
+        let (vx, vz) = unsafe {
+            (
+                _mm256_loadu_pd(x.as_ptr().add(4 * c)),
+                _mm256_loadu_pd(z.as_ptr().add(4 * c)),
+            )
+        };
         let vdx = _mm256_sub_pd(vxa, vx);
         let vdz = _mm256_sub_pd(vza, vz);
         let vr2 = _mm256_add_pd(_mm256_mul_pd(vdx, vdx), _mm256_mul_pd(vdz, vdz));
@@ -118,10 +132,15 @@ pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>)
         while keep != 0 {
             let k = keep.trailing_zeros() as usize & 3;
             keep &= keep - 1;
-            p.add(acc, range.start + 4 * c + k, dx[k], dz[k], r2[k]);
+            let j = 4 * c + k;
+            // Always true; stated so that `add` indexes its arrays (all of length n) unchecked.
+            if j < n {
+                p.add(acc, j, dx[k], dz[k], r2[k]);
+            }
         }
     }
-    gather_plain(p, acc, range.start + done..range.end);
+    let done = 4 * blocks;
+    gather_plain(&p, acc, done..n);
 }
 
 /// The per-particle fields a gather reads (whole arrays, boundary `0..nb` then fluid).
@@ -141,6 +160,22 @@ pub struct Fields<'a> {
     pub pres: &'a [f64],
     /// 1/ρ.
     pub irho: &'a [f64],
+}
+
+impl Fields<'_> {
+    /// The fields of the particles `r`.
+    #[inline(always)]
+    pub fn part(&self, r: Range<usize>) -> Self {
+        Self {
+            x: &self.x[r.clone()],
+            z: &self.z[r.clone()],
+            u: &self.u[r.clone()],
+            w: &self.w[r.clone()],
+            rho: &self.rho[r.clone()],
+            pres: &self.pres[r.clone()],
+            irho: &self.irho[r],
+        }
+    }
 }
 
 /// The constants the pair terms share.
@@ -243,7 +278,7 @@ pub struct FluidFluid<'a> {
     pub f: Fields<'a>,
     /// The constants.
     pub c: Consts,
-    /// Index of the first fluid particle.
+    /// The index (in this view's indexing) of `kgc[0]` and `grad[0]`: the first fluid particle.
     pub nb: usize,
     /// Correction tensors of the fluid (empty without CCSPH).
     pub kgc: &'a [[f64; 3]],
@@ -251,8 +286,30 @@ pub struct FluidFluid<'a> {
     pub grad: &'a [(f64, f64)],
 }
 
+/// `v[r − first]`, or `v` if it is empty (a term that is off).
+#[inline(always)]
+fn part_of<T>(v: &[T], r: Range<usize>, first: usize) -> &[T] {
+    if v.is_empty() {
+        v
+    } else {
+        &v[r.start - first..r.end - first]
+    }
+}
+
 impl Pair for FluidFluid<'_> {
     type Acc = FluidAcc;
+
+    #[inline(always)]
+    fn part(&self, r: Range<usize>) -> Self {
+        Self {
+            f: self.f.part(r.clone()),
+            c: self.c,
+            // In the part, index 0 is `r.start`, i.e. `kgc[0]` of the part.
+            nb: 0,
+            kgc: part_of(self.kgc, r.clone(), self.nb),
+            grad: part_of(self.grad, r, self.nb),
+        }
+    }
 
     #[inline(always)]
     fn positions(&self) -> (&[f64], &[f64]) {
@@ -324,6 +381,17 @@ pub struct FluidWall<'a> {
 
 impl Pair for FluidWall<'_> {
     type Acc = FluidAcc;
+
+    #[inline(always)]
+    fn part(&self, r: Range<usize>) -> Self {
+        Self {
+            f: self.f.part(r.clone()),
+            c: self.c,
+            vu: &self.vu[r.clone()],
+            vw: &self.vw[r],
+            ccsph: self.ccsph,
+        }
+    }
 
     #[inline(always)]
     fn positions(&self) -> (&[f64], &[f64]) {
@@ -409,6 +477,14 @@ impl Pair for WallFluid<'_> {
     type Acc = WallAcc;
 
     #[inline(always)]
+    fn part(&self, r: Range<usize>) -> Self {
+        Self {
+            f: self.f.part(r),
+            c: self.c,
+        }
+    }
+
+    #[inline(always)]
     fn positions(&self) -> (&[f64], &[f64]) {
         (self.f.x, self.f.z)
     }
@@ -474,6 +550,19 @@ pub struct Ghost<'a> {
 
 impl Pair for Ghost<'_> {
     type Acc = GhostAcc;
+
+    #[inline(always)]
+    fn part(&self, r: Range<usize>) -> Self {
+        Self {
+            x: &self.x[r.clone()],
+            z: &self.z[r.clone()],
+            u: &self.u[r.clone()],
+            w: &self.w[r.clone()],
+            rho: &self.rho[r],
+            k: self.k,
+            m: self.m,
+        }
+    }
 
     #[inline(always)]
     fn positions(&self) -> (&[f64], &[f64]) {
