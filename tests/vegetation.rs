@@ -195,7 +195,8 @@ fn mean_drag_power(dir: &std::path::Path, name: &str, t0: f64) -> (f64, f64) {
 /// power the particles' drag takes, time-averaged over 3–6 s, is within 10 % of `∫ ½ρ Cd a |u|³`
 /// over the canopy computed from the flume's own (interpolated) velocity field (issue 14 item 4),
 /// and moving the canopy top by dp/2 relative to the particle rows (2.8 dp) changes that ratio by
-/// less than 3 % — the canopy's drag does not depend on where the rows fall.
+/// less than 3 % — the canopy's drag does not depend on where the rows fall. Numerics: mDBC walls
+/// with free slip, coefh 2.0, `canopy_cells = true` (particle-cell fractions).
 #[test]
 fn thin_canopy_receives_the_drag_work_of_its_flow() {
     let dp = 0.02;
@@ -212,6 +213,9 @@ fn thin_canopy_receives_the_drag_work_of_its_flow() {
             dp = {dp}
             [numerics]
             coefsound = 10.0
+            boundary = "mdbc"
+            coefh = 2.0
+            canopy_cells = true
             [wavemaker]
             kind = "regular"
             height = 0.03

@@ -5,10 +5,10 @@
 //! Coordinates (those of the solver): `x` from the paddle's mean position, `z` up with the bed at
 //! `z = 0` at the paddle and the still-water level (SWL) at `z = depth`.
 //!
-//! The `[numerics]` defaults: mDBC walls with free slip, coefh = 2.0, coefsound = 20, CFL = 0.2,
-//! Monaghan α = 0.001, Fourtakas density diffusion δ = 0.1, ρ0 = 1000 kg/m³ ([`NumericsFile`]
-//! says why they differ from the DualSPHysics values (DBC, coefh 1.0, α 0.01) that the throughput
-//! benchmark uses).
+//! The `[numerics]` defaults: dynamic boundaries, coefh = 1.5, coefsound = 20, CFL = 0.2,
+//! Monaghan α = 0.001, Fourtakas density diffusion δ = 0.1, ρ0 = 1000 kg/m³. [`NumericsFile`]
+//! gives the bare-flume scan that makes mDBC walls with free slip and coefh 2.0 the better wave
+//! flume, and why they are not the defaults yet.
 use super::{check_positive, check_range, CaseError};
 use serde::{Deserialize, Serialize};
 
@@ -334,10 +334,15 @@ pub enum Slip {
 
 /// `[numerics]` as written (all optional).
 ///
-/// Defaults are chosen for carrying waves over many wavelengths, on bare flumes against linear
-/// theory and Biésel's paddle target (never on a case the harness judges), and differ from the
-/// bench case's DualSPHysics values (DBC walls, coefh 1.0, α 0.01, which `meadow bench` states
-/// explicitly):
+/// Numerics are chosen for carrying waves over many wavelengths, on bare flumes against linear
+/// theory and Biésel's paddle target (never on a case the harness judges). The bare-flume scan
+/// below makes **mDBC walls with free slip and coefh 2.0** the better flume (what
+/// `validation/regular_generation` runs), but they are **not the defaults yet**: with them three
+/// quick-tier runs (h/dp 8, irregular waves with large strokes, a 1:30 beach) stop within 1–6 s on
+/// a boundary particle's extrapolated density (below 700 kg/m³ deep under the bed behind the
+/// piston; above 1300 on the beach near the shoreline), where a ghost node far from the wall sees
+/// a truncated fluid support. The defaults stay dynamic boundaries, coefh 1.5, until that is
+/// made robust.
 ///
 /// - **Walls: mDBC with free slip** (`boundary = "mdbc"`, `slip = "free-slip"`;
 ///   [`crate::sph::boundary`]). Regular waves H 0.06 m, T 2 s, h 0.4 m, h/dp 12, coefsound 10,
@@ -346,7 +351,7 @@ pub enum Slip {
 ///   boundary generates the wave 5.1 % below the paddle's target (the gap of ~h it opens at the
 ///   piston and bed) and loses 1.46 %/m; mDBC with free slip generates it −0.7 % low and loses
 ///   1.28 %/m; mDBC no-slip generates alike and loses more (a sheared bed).
-/// - **coefh = 2.0** (h = 2.83 dp, support 5.66 dp, ~50 neighbours). With the mDBC walls the loss
+/// - **coefh 2.0** (h = 2.83 dp, support 5.66 dp, ~50 neighbours). With the mDBC walls the loss
 ///   along the flume falls from 1.28 %/m (coefh 1.5) to 0.90 (1.75) and 0.33 %/m (2.0; generation
 ///   −1.3 %), and the waves' wavenumber is within 0.8 % of linear dispersion. This is the
 ///   kernel-width dependence reported by Colagrossi, Souto-Iglesias, Antuono & Marrone (2013,
@@ -354,7 +359,7 @@ pub enum Slip {
 ///   over-damp gravity waves. Wider kernels (2.25, 2.5) did not help further (0.8 %/m), and the
 ///   kernel-gradient correction (`ccsph_min_det`) let the waves grow (an energy source at the
 ///   wall–free-surface corner), so it is off.
-/// - **α = 0.001**. Monaghan's artificial viscosity acts as a kinematic viscosity
+/// - **α = 0.001** (the default). Monaghan's artificial viscosity acts as a kinematic viscosity
 ///   ν = α h c0 / (2(d + 2)) = α h c0 / 8 in 2D (Monaghan 2005, Rep. Prog. Phys. 68, 1703). At
 ///   α = 0.01 that is ~10⁻³ m²/s here, a thousand times water's, and linear theory's laminar
 ///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348) — predicts
@@ -363,7 +368,7 @@ pub enum Slip {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsFile {
-    /// h = coefh·√2·dp (default 2.0).
+    /// h = coefh·√2·dp (default 1.5).
     pub coefh: Option<f64>,
     /// c0 = coefsound·√(g·depth) (default 20).
     pub coefsound: Option<f64>,
@@ -377,12 +382,15 @@ pub struct NumericsFile {
     pub delta: Option<f64>,
     /// Reference density ρ0 [kg/m³] (default 1000).
     pub rho0: Option<f64>,
-    /// Wall model: `mdbc` (default) or `dbc`.
+    /// Wall model: `dbc` (default) or `mdbc`.
     pub boundary: Option<BoundaryModel>,
     /// Wall slip with `mdbc`: `free-slip` (default) or `no-slip` (`dbc` is always no-slip).
     pub slip: Option<Slip>,
     /// Kernel-gradient correction (CCSPH) with this minimum determinant (none if absent).
     pub ccsph_min_det: Option<f64>,
+    /// Weigh each particle's vegetation drag by its cell's fraction inside the canopy
+    /// (`crate::sph::vegetation`, *Particle cells*; default false: a particle is a point).
+    pub canopy_cells: Option<bool>,
 }
 
 /// Validated numerical parameters.
@@ -408,14 +416,22 @@ pub struct Numerics {
     pub slip: Slip,
     /// CCSPH minimum determinant (None: no correction).
     pub ccsph_min_det: Option<f64>,
+    /// Vegetation drag weighted by particle-cell fractions.
+    pub canopy_cells: bool,
 }
 
 impl Numerics {
-    /// The boundary layers that fill the kernel support 2h = 2√2 coefh dp beyond the wall
-    /// (DualSPHysics' guidance: a boundary at least 2h thick), so that a fluid particle at the
-    /// wall sees a full support: 5 layers at coefh 1.5, 6 at coefh 2.
+    /// The default boundary layers: with mDBC, the layers that fill the kernel support
+    /// 2h = 2√2 coefh dp beyond the wall (DualSPHysics' guidance: a boundary at least 2h thick),
+    /// so that a fluid particle at the wall sees a full support (5 layers at coefh 1.5, 6 at
+    /// coefh 2); with dynamic boundaries 3, as before.
     pub fn default_boundary_layers(&self) -> usize {
-        (2.0 * std::f64::consts::SQRT_2 * self.coefh - 1e-9).ceil() as usize
+        match self.boundary {
+            BoundaryModel::Dbc => 3,
+            BoundaryModel::Mdbc => {
+                (2.0 * std::f64::consts::SQRT_2 * self.coefh - 1e-9).ceil() as usize
+            }
+        }
     }
 }
 
@@ -431,7 +447,7 @@ impl NumericsFile {
     /// Check the numerical parameters.
     pub fn validate(&self) -> Result<Numerics, CaseError> {
         Ok(Numerics {
-            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(2.0), 0.5, 3.0, "")?,
+            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.5), 0.5, 3.0, "")?,
             coefsound: check_range(
                 "numerics.coefsound",
                 self.coefsound.unwrap_or(20.0),
@@ -460,9 +476,10 @@ impl NumericsFile {
                 .ccsph_min_det
                 .map(|d| check_range("numerics.ccsph_min_det", d, 0.0, 1.0, ""))
                 .transpose()?,
-            boundary: self.boundary.unwrap_or(BoundaryModel::Mdbc),
+            boundary: self.boundary.unwrap_or(BoundaryModel::Dbc),
+            canopy_cells: self.canopy_cells.unwrap_or(false),
             slip: match (self.boundary, self.slip) {
-                (None | Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::FreeSlip),
+                (Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::FreeSlip),
                 (_, Some(Slip::FreeSlip)) => {
                     return Err(CaseError::new(
                         "numerics.slip",

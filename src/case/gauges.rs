@@ -11,7 +11,7 @@ pub enum GaugeKind {
     /// wave a few per cent above the particles' mass column.
     Elevation,
     /// Free-surface elevation above still water at x [m] from the particles' mass column (their
-    /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`). The default.
+    /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`).
     Column,
     /// Horizontal and vertical velocity at (x, z) [m/s].
     Velocity,
@@ -30,7 +30,7 @@ impl GaugeKind {
 }
 
 fn default_kind() -> GaugeKind {
-    GaugeKind::Column
+    GaugeKind::Elevation
 }
 
 /// One `[[gauges]]` entry as written.
@@ -45,7 +45,7 @@ pub struct GaugeFile {
     /// Height above the still-water level for velocity probes [m] (negative below SWL).
     #[serde(default)]
     pub z: Option<f64>,
-    /// `column` (default; mass column), `elevation` (DualSPHysics' SWL method), `velocity` or
+    /// `elevation` (default; DualSPHysics' SWL method), `column` (mass column), `velocity` or
     /// `drag_power`.
     #[serde(default = "default_kind")]
     pub kind: GaugeKind,
@@ -75,14 +75,14 @@ impl GaugeFile {
         if self.kind == GaugeKind::DragPower {
             let patch = self.patch.ok_or_else(|| {
                 CaseError::new(
-                    &format!("gauges[{i}].patch"),
+                    format!("gauges[{i}].patch"),
                     "missing",
                     "a drag_power gauge names its patch",
                 )
             })?;
             if patch >= patches {
                 return Err(CaseError::new(
-                    &format!("gauges[{i}].patch"),
+                    format!("gauges[{i}].patch"),
                     patch,
                     format!("the case has {patches} vegetation patches (0-based index)"),
                 ));
@@ -97,14 +97,14 @@ impl GaugeFile {
         }
         if self.patch.is_some() {
             return Err(CaseError::new(
-                &format!("gauges[{i}].patch"),
+                format!("gauges[{i}].patch"),
                 self.patch.unwrap_or(0),
                 "only a drag_power gauge takes a patch",
             ));
         }
         let x = self.x.ok_or_else(|| {
             CaseError::new(
-                &format!("gauges[{i}].x"),
+                format!("gauges[{i}].x"),
                 "missing",
                 "the gauge's position [m]",
             )

@@ -2,7 +2,7 @@
 //! case run without output files; reports particle-steps per second. `standard` (the default) is
 //! the 10 m × 0.5 m second-order JONSWAP flume with DualSPHysics' numerics, the case meadow is
 //! compared with DualSPHysics on; `validation` is ~8,000 particles of regular waves with the
-//! numerics the validation cases run (mDBC free-slip walls, coefh 2.0, coefsound 10).
+//! numerics `validation/regular_generation` runs (mDBC free-slip walls, coefh 2.0, coefsound 10).
 use crate::case::Case;
 use crate::sph::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
 use std::process::ExitCode;
@@ -40,7 +40,7 @@ pub struct Args {
 pub enum Preset {
     /// 10 m × 0.5 m JONSWAP flume, DBC walls, coefh 1.0, coefsound 20 (DualSPHysics' numerics).
     Standard,
-    /// 14 m × 0.4 m regular-wave flume, the case defaults (mDBC free slip, coefh 2.0) with
+    /// 14 m × 0.4 m regular-wave flume, mDBC free slip, coefh 2.0, with
     /// coefsound 10.
     Validation,
 }

@@ -188,8 +188,8 @@ pub fn bench_case(dp: f64) -> Result<Case, String> {
 }
 
 /// The validation-numerics throughput case (`meadow bench --preset validation`): what the
-/// validation runs cost per particle-step. The case defaults (mDBC walls with free slip,
-/// coefh 2.0, Fourtakas diffusion) with coefsound 10, as in the validation cases; second-order
+/// validation runs cost per particle-step. The numerics of `validation/regular_generation`
+/// (mDBC walls with free slip, coefh 2.0, Fourtakas diffusion, coefsound 10); second-order
 /// regular waves H 0.06 m, T 2 s in 0.4 m of water at h/dp 12 (regular_generation's first run)
 /// on a 14 m flume with damping from 10 m: about 8,000 particles. `DP` is replaced by the
 /// spacing.
@@ -203,6 +203,9 @@ damping = { x_start = 10.0 }
 dp = DP
 [numerics]
 coefsound = 10.0
+boundary = "mdbc"
+slip = "free-slip"
+coefh = 2.0
 [wavemaker]
 kind = "regular"
 order = 2
@@ -290,8 +293,13 @@ pub fn simulation_for(case: &Case) -> Result<Simulation, RunError> {
     if !case.vegetation.is_empty() {
         let flume = case.flume.clone();
         sim.vegetation = Some(
-            VegetationDrag::new(&case.vegetation, move |x| flume.bed_z(x))
-                .with_particle_size(case.particles.dp),
+            VegetationDrag::new(&case.vegetation, move |x| flume.bed_z(x)).with_particle_size(
+                if case.numerics.canopy_cells {
+                    case.particles.dp
+                } else {
+                    0.0
+                },
+            ),
         );
     }
     Ok(sim)

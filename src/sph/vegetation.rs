@@ -258,7 +258,7 @@ impl VegetationDrag {
     fn coefficients(&self, x: f64, z: f64) -> (f64, f64, f64) {
         let (mut ch, mut cv, mut m) = (0.0, 0.0, 0.0);
         let d = self.half;
-        if x + d <= self.x_lo || x - d >= self.x_hi {
+        if x + d < self.x_lo || x - d >= self.x_hi {
             return (ch, cv, m);
         }
         let s = z - (self.bed)(x);
