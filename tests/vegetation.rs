@@ -54,6 +54,8 @@ fn uniform_current_decelerates_as_the_drag_law() {
             p.id.push((8 * i + j) as u32);
             p.kind.push(0);
             p.xrest.push(0.0);
+            p.gdx.push(0.0);
+            p.gdz.push(0.0);
         }
     }
     assert!(
@@ -139,6 +141,8 @@ fn added_mass_slows_the_whole_acceleration() {
             p.id.push((8 * i + j) as u32);
             p.kind.push(0);
             p.xrest.push(0.0);
+            p.gdx.push(0.0);
+            p.gdz.push(0.0);
         }
     }
     sim.grid = Grid::new(-1.0, 3.0, -5.0, 2.0, 2.0 * sim.par.h);
