@@ -1,4 +1,4 @@
-//! Throughput of the SPH flume on the standard bench case (issue 4, item 8: 10 m flume, 0.5 m
+//! Throughput of the SPH flume on the standard bench case (10 m flume, 0.5 m
 //! deep, JONSWAP piston, damping 7–10 m) at dp = 0.02 m: 50 steps after the first 20, on 1 and 2
 //! threads; and the validation-numerics case (`meadow bench --preset validation`: mDBC free-slip,
 //! coefh 2.0, coefsound 10, ~8,000 particles) likewise. `meadow bench --dp 0.02|0.01` and

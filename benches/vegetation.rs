@@ -7,7 +7,7 @@
 //! The issue-5 cost figure itself (`step_*`): one full solver step (`Simulation::step`) of a 6 m ×
 //! 0.4 m still-water flume at dp = 0.01 m (≈ 24 000 fluid particles), without vegetation and with
 //! a 2 m patch of 0.24 m canopy (≈ 20 % of the fluid inside). The ratio of the two is the
-//! relative cost of the term (issue 5: at most 2 %).
+//! relative cost of the term (the aim: at most 2 %).
 use meadow::case::flume::Flume;
 use meadow::case::flume::Numerics;
 use meadow::case::vegetation::PatchFile;

@@ -105,13 +105,17 @@ fn hydrostatic(num: &Numerics, layers: usize) {
     assert_eq!(sim.fluid_mass(), m0);
 }
 
-/// The mDBC walls with free slip, coefh 2.0 (the numerics chosen on the bare flume).
+/// The default numerics: mDBC walls with free slip, coefh 2.0, α 0.001.
 ///
-/// NOT MET, hence ignored: worst relative pressure error 9.5 % (limit 2 %), vmax 0.057 m/s
-/// (limit 0.044) — the same defect that stops three quick-tier runs with these numerics (a
-/// boundary particle's density extrapolated from a ghost node whose support the walls and the
-/// free surface cut, here in the tank's corners); why mDBC is not the default yet
-/// (`NumericsFile`). The dynamic-boundary test below is the default's.
+/// NOT MET, hence ignored. After 1.5 s the worst relative pressure error below the top 3 layers
+/// is 10 % (limit 2 %) and vmax 0.051 m/s (limit 0.044); after 4 s 7 % and 0.025 m/s. Two parts,
+/// measured (`examples/hydro_dbg.rs` prints them against time): (1) a seiche of the initial
+/// free-surface adjustment that free-slip walls and α 0.001 hardly damp (with α 0.01 vmax falls
+/// to 0.003 m/s by 4 s); (2) a systematic overpressure of +30…50 Pa (rms 1.3 % of ρ0 g (h − z)
+/// below one kernel support 2h of the surface, worst 2.8 %; 5–12 % in the layers within 2h, where
+/// the free surface truncates the wider kernel). Dynamic boundaries at coefh 2.0 miss by as much
+/// (worst 14 % and a wall-penetrating corner); the dynamic-boundary test below runs them at
+/// coefh 1.5, where they pass.
 #[test]
 #[ignore]
 fn hydrostatic_tank_settles_with_mdbc_free_slip() {
@@ -124,28 +128,29 @@ fn hydrostatic_tank_settles_with_mdbc_free_slip() {
     hydrostatic(&num, num.default_boundary_layers());
 }
 
-/// The default numerics: the original dynamic boundary (DBC, density by continuity clamped at
-/// ρ0), coefh 1.5, 3 layers.
+/// The original dynamic boundary (DBC, density by continuity clamped at ρ0), coefh 1.5, 3 layers.
 #[test]
 fn hydrostatic_tank_settles_to_rho_g_z() {
     let num = Numerics {
         boundary: BoundaryModel::Dbc,
         slip: Slip::NoSlip,
+        coefh: 1.5,
         ..Numerics::default()
     };
     hydrostatic(&num, 3);
 }
 
-/// mDBC with a no-slip wall (coefh 1.5, 5 layers).
+/// mDBC with a no-slip wall, coefh 1.5 (5 layers).
 ///
-/// NOT MET, hence ignored: worst relative pressure error 3.0 % (limit 2 %), vmax 0.032 m/s
-/// (within 0.044): the mDBC defect of the test above, smaller with the narrower kernel.
+/// NOT MET, hence ignored: worst relative pressure error 3.0 % (limit 2 %) in the top layers,
+/// the overpressure of the test above.
 #[test]
 #[ignore]
 fn hydrostatic_tank_settles_with_mdbc_no_slip() {
     let num = Numerics {
         boundary: BoundaryModel::Mdbc,
         slip: Slip::NoSlip,
+        coefh: 1.5,
         ..Numerics::default()
     };
     hydrostatic(&num, num.default_boundary_layers());
@@ -170,7 +175,7 @@ fn hydrostatic_tank_settles_with_mdbc_no_slip() {
 /// T* 1.15–3.1), and grid codes meet the same: Lethe's VOF example of this experiment
 /// (chaos-polymtl/lethe, `examples/multiphysics/dam-break`) adds 0.175 to its simulated T* before
 /// comparing. Matching to 5 % needs a gate with a known opening law or a fast-gate experiment;
-/// neither is in reach here (issue 4 is blocked on it).
+/// neither is in reach here.
 #[test]
 #[ignore]
 fn dam_break_surge_front_follows_martin_moyce() {
@@ -473,7 +478,7 @@ fn beach_slopes_give_piecewise_linear_bed() {
 ///
 /// - the incident wave height, separated from the reflected wave by Goda & Suzuki (1976) over the
 ///   gauge pairs (1.8, 2.2) m and (2.2, 2.65) m, i.e. one to 1.5 wavelengths from the paddle, is
-///   within 10 % of the target (issue 4);
+///   within 10 % of the target;
 /// - the damping zone (Altomare et al. 2017, from 3.0 m, 1.1 L long) reflects less than 10 %;
 /// - the wavenumber from the incident phases at 1.8 and 2.65 m is within 3 % of the dispersion
 ///   relation's.
@@ -571,7 +576,7 @@ fn regular_waves_reach_target_height() {
 }
 
 /// The built-in default case (`meadow run --default`) and the bench case parse and validate, and
-/// the bench case has the geometry of issue 4 item 8 (10 m × 0.5 m, dp 0.02, damping 7–10 m).
+/// the bench case has the standard geometry (10 m × 0.5 m, dp 0.02, damping 7–10 m).
 #[test]
 fn default_and_bench_cases_validate() {
     let c = CaseFile::from_toml(meadow::cli::run::DEFAULT_CASE)

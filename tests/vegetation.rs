@@ -1,6 +1,6 @@
 //! Integration tests: vegetation (see tests.rs for the list).
 //!
-//! Issue 5's first must-show through the solver's time step: a uniform current decelerating under
+//! Through the solver's time step: a uniform current decelerating under
 //! the canopy drag follows the exact solution of the drag law.
 
 use meadow::case::flume::{Diffusion, Flume, Numerics};
@@ -197,7 +197,7 @@ fn mean_drag_power(dir: &std::path::Path, name: &str, t0: f64) -> (f64, f64) {
 /// A thin canopy on a slope receives the drag work of the flow it stands in: regular waves
 /// (H 0.03 m, T 1.2 s, h 0.2 m, dp 0.02 m) over a 1:20 slope with a canopy 2.3 dp tall. The
 /// power the particles' drag takes, time-averaged over 3–6 s, is within 10 % of `∫ ½ρ Cd a |u|³`
-/// over the canopy computed from the flume's own (interpolated) velocity field (issue 14 item 4),
+/// over the canopy computed from the flume's own (interpolated) velocity field,
 /// and moving the canopy top by dp/2 relative to the particle rows (2.8 dp) changes that ratio by
 /// less than 3 % — the canopy's drag does not depend on where the rows fall. Numerics: mDBC walls
 /// with free slip, coefh 2.0, `canopy_cells = true` (particle-cell fractions).

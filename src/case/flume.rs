@@ -5,10 +5,9 @@
 //! Coordinates (those of the solver): `x` from the paddle's mean position, `z` up with the bed at
 //! `z = 0` at the paddle and the still-water level (SWL) at `z = depth`.
 //!
-//! The `[numerics]` defaults: dynamic boundaries, coefh = 1.5, coefsound = 20, CFL = 0.2,
+//! The `[numerics]` defaults: mDBC walls with free slip, coefh = 2.0, coefsound = 20, CFL = 0.2,
 //! Monaghan α = 0.001, Fourtakas density diffusion δ = 0.1, ρ0 = 1000 kg/m³. [`NumericsFile`]
-//! gives the bare-flume scan that makes mDBC walls with free slip and coefh 2.0 the better wave
-//! flume, and why they are not the defaults yet.
+//! gives the bare-flume scan they were chosen on.
 use super::{check_positive, check_range, CaseError};
 use serde::{Deserialize, Serialize};
 
@@ -336,13 +335,11 @@ pub enum Slip {
 ///
 /// Numerics are chosen for carrying waves over many wavelengths, on bare flumes against linear
 /// theory and Biésel's paddle target (never on a case the harness judges). The bare-flume scan
-/// below makes **mDBC walls with free slip and coefh 2.0** the better flume (what
-/// `validation/regular_generation` runs), but they are **not the defaults yet**: with them three
-/// quick-tier runs (h/dp 8, irregular waves with large strokes, a 1:30 beach) stop within 1–6 s on
-/// a boundary particle's extrapolated density (below 700 kg/m³ deep under the bed behind the
-/// piston; above 1300 on the beach near the shoreline), where a ghost node far from the wall sees
-/// a truncated fluid support. The defaults stay dynamic boundaries, coefh 1.5, until that is
-/// made robust.
+/// below makes **mDBC walls with free slip and coefh 2.0** the defaults. (With English et al.'s
+/// gradient extrapolation of the wall density three quick-tier runs — h/dp 8, irregular waves
+/// with large strokes, a 1:30 beach — stopped within 1–6 s on a boundary particle deep under the
+/// bed behind the piston or under the beach's shoreline; the pressure cloning and conditioning
+/// test of [`crate::sph::boundary`] run them through.)
 ///
 /// - **Walls: mDBC with free slip** (`boundary = "mdbc"`, `slip = "free-slip"`;
 ///   [`crate::sph::boundary`]). Regular waves H 0.06 m, T 2 s, h 0.4 m, h/dp 12, coefsound 10,
@@ -368,7 +365,7 @@ pub enum Slip {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsFile {
-    /// h = coefh·√2·dp (default 1.5).
+    /// h = coefh·√2·dp (default 2.0).
     pub coefh: Option<f64>,
     /// c0 = coefsound·√(g·depth) (default 20).
     pub coefsound: Option<f64>,
@@ -382,7 +379,7 @@ pub struct NumericsFile {
     pub delta: Option<f64>,
     /// Reference density ρ0 [kg/m³] (default 1000).
     pub rho0: Option<f64>,
-    /// Wall model: `dbc` (default) or `mdbc`.
+    /// Wall model: `mdbc` (default) or `dbc`.
     pub boundary: Option<BoundaryModel>,
     /// Wall slip with `mdbc`: `free-slip` (default) or `no-slip` (`dbc` is always no-slip).
     pub slip: Option<Slip>,
@@ -447,7 +444,7 @@ impl NumericsFile {
     /// Check the numerical parameters.
     pub fn validate(&self) -> Result<Numerics, CaseError> {
         Ok(Numerics {
-            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(1.5), 0.5, 3.0, "")?,
+            coefh: check_range("numerics.coefh", self.coefh.unwrap_or(2.0), 0.5, 3.0, "")?,
             coefsound: check_range(
                 "numerics.coefsound",
                 self.coefsound.unwrap_or(20.0),
@@ -476,7 +473,7 @@ impl NumericsFile {
                 .ccsph_min_det
                 .map(|d| check_range("numerics.ccsph_min_det", d, 0.0, 1.0, ""))
                 .transpose()?,
-            boundary: self.boundary.unwrap_or(BoundaryModel::Dbc),
+            boundary: self.boundary.unwrap_or(BoundaryModel::Mdbc),
             canopy_cells: self.canopy_cells.unwrap_or(false),
             slip: match (self.boundary, self.slip) {
                 (Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::FreeSlip),

@@ -8,15 +8,13 @@
 //! acts at an ill-defined position, and (its density being clamped at ρ0) it can never hold the
 //! fluid back by suction. mDBC instead places the wall (the *interface*) dp/2 in front of the
 //! first boundary layer and gives each boundary particle `b` the density the fluid would have at
-//! its position, extrapolated from the fluid around its **ghost node** `r_g = r_b + n_b`, the
-//! mirror image of `r_b` across the interface (`n_b` from the geometry; at a corner the mirror
-//! through the corner point):
+//! its position, from the fluid around its **ghost node** `r_g = r_b + n_b`, the mirror image of
+//! `r_b` across the interface (`n_b` from the geometry; at a corner the mirror through the corner
+//! point).
 //!
-//! `ρ_b = ρ_g + ∇ρ_g · (r_b − r_g)`,
-//!
-//! with `ρ_g` and `∇ρ_g` from the first-order consistent kernel interpolation of Liu & Liu (2006,
-//! Appl. Numer. Math. 56, 19–36) at the ghost node (English et al. 2022, eqs. 7–9): with
-//! `dr_j = r_g − r_j`, `V_j = m_j/ρ_j` and `∇W = ∇_g W(r_g − r_j)`,
+//! At the ghost node the fluid density `ρ_g` comes from the first-order consistent kernel
+//! interpolation of Liu & Liu (2006, Appl. Numer. Math. 56, 19–36; English et al. 2022,
+//! eqs. 7–9): with `dr_j = r_g − r_j`, `V_j = m_j/ρ_j` and `∇W = ∇_g W(r_g − r_j)`,
 //!
 //! ```text
 //! | Σ V W      Σ V dx W      Σ V dz W    | |  ρ_g   |   | Σ m W   |
@@ -25,13 +23,25 @@
 //! ```
 //!
 //! (the Taylor expansion `ρ_j = ρ_g − ∇ρ_g·dr_j` inserted into the three kernel sums). Where the
-//! matrix is near-singular (`|det A| < 10⁻³`, too few fluid neighbours: a ghost node near the free
-//! surface or in a corner) the zeroth-order Shepard value `Σ m W / Σ V W` is used, and where the
-//! ghost node sees hardly any fluid (`Σ V W < 0.1`) that value is floored at ρ0, so that a wall
-//! above the water never pulls fluid up (both as DualSPHysics 5.4's mDBC). A boundary particle
-//! whose ghost sees no fluid keeps ρ0. The density is *set* at every force evaluation, not
-//! integrated, and may fall below ρ0: the wall can hold the water back by suction as a piston
-//! does.
+//! matrix is near-singular (`|det A| < 10⁻³`) or ill conditioned (`dp² ‖A‖∞ ‖A⁻¹‖∞ > 50`: fluid
+//! on one side of the support only, a ghost node near the free surface, behind the piston or in a
+//! corner) the zeroth-order Shepard value `Σ m W / Σ V W` is used, and where the ghost node sees
+//! hardly any fluid (`Σ V W < 0.1`) that value is floored at ρ0, so that a wall above the water
+//! never pulls fluid up.
+//!
+//! The boundary particle then gets the ghost's pressure plus the pressure difference the fluid's
+//! own momentum balance puts between the two points, **pressure cloning**
+//! `p_b = p_g + ρ0 (g − a_w)·(r_b − r_g)` with `a_w` the wall's acceleration (Marrone, Antuono,
+//! Colagrossi, Colicchio, Le Touzé & Graziani 2011, CMAME 200, 1526–1542, for their fixed ghost
+//! particles), i.e. `ρ_b = ρ_g + ρ0 (g − a_w)·(r_b − r_g)/c0²` with the EOS linearised at ρ0. This
+//! is what DualSPHysics 5.4's second-generation mDBC does (its `Mdbc2PressClone`, with the same
+//! determinant, condition-number and kernel-sum thresholds), and it replaces English et al.'s
+//! extrapolation `ρ_b = ρ_g + ∇ρ_g·(r_b − r_g)`: a boundary layer filling 2h puts the deepest
+//! ghost nodes ~4h from their particles, where the extrapolated gradient multiplies the noise of
+//! the interpolation (the density of a bed particle behind the piston or under a beach's
+//! shoreline ran out of bounds within 2 s), while the momentum balance is exact for a fluid at
+//! rest and needs no gradient. The density is *set* at every force evaluation, not integrated,
+//! and may fall below ρ0: the wall can hold the water back by suction as a piston does.
 //!
 //! The velocity a fluid particle sees in a boundary neighbour is the wall's own (fixed: 0; piston:
 //! its velocity) in the continuity equation. In the viscous term it is the wall's velocity
@@ -137,9 +147,11 @@ impl GhostSums {
         self.vw += vw * w;
     }
 
-    /// The boundary particle's density (module doc) for the offset `(gdx, gdz)` from the particle
-    /// to its ghost node; `rho0` where the ghost sees no fluid.
-    pub fn density(&self, gdx: f64, gdz: f64, rho0: f64) -> f64 {
+    /// The fluid density at the ghost node (module doc): the first-order value `ρ_g` where the
+    /// matrix is invertible (`|det A| ≥ 10⁻³`) and well conditioned (scaled condition number
+    /// `dp² ‖A‖∞ ‖A⁻¹‖∞ ≤ 50`), else the Shepard value `Σ m W / Σ V W`, floored at `rho0` where
+    /// the ghost sees hardly any fluid (`Σ V W < 0.1`); `rho0` where it sees none.
+    pub fn ghost_density(&self, dp: f64, rho0: f64) -> f64 {
         let a = &self.a;
         if a[0][0] <= 0.0 {
             return rho0;
@@ -148,30 +160,43 @@ impl GhostSums {
         if a[0][0] < 0.1 {
             return shepard.max(rho0);
         }
-        let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+        let minor = |i: usize, j: usize| -> f64 {
+            let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+            let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+            a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]
+        };
+        let det = a[0][0] * minor(0, 0) + a[0][1] * minor(0, 1) + a[0][2] * minor(0, 2);
         if det.abs() < 1e-3 {
             return shepard;
         }
-        // Cramer's rule for (ρ_g, −∂xρ, −∂zρ).
-        let b = &self.b;
-        let col = |k: usize| -> f64 {
-            let m = |i: usize, j: usize| if j == k { b[i] } else { a[i][j] };
-            m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
-                - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
-                + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))
+        // A⁻¹ = adj(A)ᵀ / det (cyclic cofactors carry their sign).
+        let inv = |i: usize, j: usize| minor(j, i) / det;
+        let norm = |m: &dyn Fn(usize, usize) -> f64| -> f64 {
+            (0..3)
+                .map(|i| (0..3).map(|j| m(i, j).abs()).sum::<f64>())
+                .fold(0.0, f64::max)
         };
-        let rho_g = col(0) / det;
-        let (gx, gz) = (-col(1) / det, -col(2) / det);
-        // r_b − r_g = −(gdx, gdz).
-        rho_g - gx * gdx - gz * gdz
+        let cond = dp * dp * norm(&|i, j| a[i][j]) * norm(&inv);
+        if cond > 50.0 {
+            return shepard;
+        }
+        // First row of A⁻¹ b: ρ_g.
+        (0..3).map(|k| inv(0, k) * self.b[k]).sum()
     }
 
     /// The Shepard fluid velocity at the ghost node (`None` if it sees no fluid).
     pub fn velocity(&self) -> Option<(f64, f64)> {
         (self.a[0][0] > 0.0).then(|| (self.vu / self.a[0][0], self.vw / self.a[0][0]))
     }
+}
+
+/// The boundary particle's density by pressure cloning (module doc): the ghost's density
+/// `rho_g` plus the hydrostatic and wall-acceleration pressure difference from the ghost node
+/// to the particle, `ρ_b = ρ_g + ρ0 (g − a_w)·(r_b − r_g) / c0²` (the EOS linearised at ρ0).
+/// `(gdx, gdz) = r_g − r_b`; `(fx, fz) = g − a_w` [m/s²]; `rho0`, `c0` of the EOS.
+#[inline]
+pub fn cloned_density(rho_g: f64, gdx: f64, gdz: f64, fx: f64, fz: f64, rho0: f64, c0: f64) -> f64 {
+    rho_g - rho0 * (fx * gdx + fz * gdz) / (c0 * c0)
 }
 
 /// The free-slip velocity of a boundary particle: the ghost's fluid velocity `(ug, wg)` with its
@@ -258,8 +283,8 @@ mod tests {
                 }
             }
         }
-        let got = s.density(gdx, gdz, 1000.0);
-        assert!((got - rho(xb, zb)).abs() < 1e-9, "{got} vs {}", rho(xb, zb));
+        let got = s.ghost_density(dp, 1000.0);
+        assert!((got - rho(gx, gz)).abs() < 1e-9, "{got} vs {}", rho(gx, gz));
         let (u, w) = s.velocity().unwrap();
         assert!((u - 0.1).abs() < 1e-12 && w.abs() < 1e-12);
     }
@@ -268,10 +293,55 @@ mod tests {
     #[test]
     fn ghost_without_fluid_keeps_rho0() {
         let s = GhostSums::default();
-        assert_eq!(s.density(0.0, 0.02, 1000.0), 1000.0);
+        assert_eq!(s.ghost_density(0.02, 1000.0), 1000.0);
         let mut s = GhostSums::default();
         s.add(0.05, 0.0, 1.0, -10.0, 0.01, 990.0, 0.0, 0.0);
-        assert_eq!(s.density(0.0, 0.02, 1000.0), 1000.0);
+        assert_eq!(s.ghost_density(0.02, 1000.0), 1000.0);
+    }
+
+    /// A ghost node that sees fluid on one side only (a corner of the support, as behind the
+    /// piston): the first-order matrix is singular or ill conditioned and the Shepard value is used, so a
+    /// density gradient in the fluid is not extrapolated across the empty part of the support.
+    #[test]
+    fn one_sided_support_falls_back_to_shepard() {
+        let dp = 0.02;
+        let k = Wendland::new(2.0 * std::f64::consts::SQRT_2 * dp);
+        let rho = |x: f64, _z: f64| 1000.0 + 400.0 * x;
+        let (gx, gz) = (0.0, 0.0);
+        let mut s = GhostSums::default();
+        let m = 1000.0 * dp * dp;
+        let mut shepard = (0.0, 0.0);
+        // Only a sliver of fluid at the edge of the support.
+        for i in 0..2 {
+            for j in -4..=4 {
+                let (xj, zj) = (0.04 + i as f64 * dp, j as f64 * dp);
+                let (dx, dz) = (gx - xj, gz - zj);
+                let r = dx.hypot(dz);
+                if r * r < k.support2 {
+                    let (wk, v) = (k.w(r), m / rho(xj, zj));
+                    s.add(dx, dz, wk, k.f(r), m, rho(xj, zj), 0.0, 0.0);
+                    shepard.0 += m * wk;
+                    shepard.1 += v * wk;
+                }
+            }
+        }
+        assert!(s.a[0][0] >= 0.1, "a00 {}", s.a[0][0]);
+        let got = s.ghost_density(dp, 1000.0);
+        let want = shepard.0 / shepard.1;
+        assert!((got - want).abs() < 1e-9, "{got} vs Shepard {want}");
+    }
+
+    /// Pressure cloning: a bed particle a distance d under its ghost node gets the hydrostatic
+    /// increment ρ0 g d / c0²; a piston particle accelerating into the fluid at a gets
+    /// ρ0 a d / c0² more than its ghost (the fluid must be pushed).
+    #[test]
+    fn cloning_adds_hydrostatic_and_wall_acceleration() {
+        let (rho0, c0, d) = (1000.0, 20.0, 0.05);
+        let bed = cloned_density(1001.0, 0.0, d, 0.0, -9.81, rho0, c0);
+        assert!((bed - (1001.0 + rho0 * 9.81 * d / (c0 * c0))).abs() < 1e-12);
+        let a = 0.5;
+        let piston = cloned_density(1001.0, d, 0.0, -a, -9.81, rho0, c0);
+        assert!((piston - (1001.0 + rho0 * a * d / (c0 * c0))).abs() < 1e-12);
     }
 
     /// Free slip keeps the tangential velocity and reflects the normal one about the wall's.

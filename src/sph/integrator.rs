@@ -37,6 +37,7 @@
 //! Reproducibility: each particle's sums run over its neighbours in index order (gather; no
 //! atomics), and the only reductions (min dt, max velocity) are min/max, which are exact and
 //! order-independent; so 1 and 2 threads give the same bits.
+use super::boundary::cloned_density;
 use super::eos::Tait;
 use super::gather::{
     Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc, Pair, WallAcc,
@@ -271,6 +272,9 @@ pub struct Simulation {
     vu: Vec<f64>,
     vw: Vec<f64>,
     ghost_out: Vec<(f64, f64, f64)>,
+    /// The piston's acceleration at the last [`Simulation::piston`] time [m/s²] (mDBC pressure
+    /// cloning on the piston's particles).
+    piston_ax: f64,
     // Renormalised density gradients of the fluid (Antuono diffusion).
     grad: Vec<(f64, f64)>,
     // Kernel-gradient correction tensors of the fluid (CCSPH), (xx, xz, zz).
@@ -344,6 +348,7 @@ impl Simulation {
             vu: Vec::new(),
             vw: Vec::new(),
             ghost_out: Vec::new(),
+            piston_ax: 0.0,
             grad: Vec::new(),
             kgc: Vec::new(),
             fout: Vec::new(),
@@ -571,7 +576,8 @@ impl Simulation {
         let free_slip = par.slip == Slip::FreeSlip;
         let p = &self.p;
         let (x, z, u, w, rho) = (&p.x, &p.z, &p.u, &p.w, &p.rho);
-        let (gdx, gdz) = (&p.gdx, &p.gdz);
+        let (gdx, gdz, kind) = (&p.gdx, &p.gdz, &p.kind);
+        let piston_ax = self.piston_ax;
         let sf = &self.start_f;
         let gp = Ghost {
             x,
@@ -590,7 +596,9 @@ impl Simulation {
                 gp.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
             }
             let s = acc.s;
-            let rb = s.density(gdx[b], gdz[b], rho_ref);
+            let ax = if kind[b] == PISTON { piston_ax } else { 0.0 };
+            let rg = s.ghost_density(par.dp, rho_ref);
+            let rb = cloned_density(rg, gdx[b], gdz[b], -ax, -G, rho_ref, par.eos.c0);
             let (vu, vw) = match (free_slip, s.velocity()) {
                 (true, Some((ug, wg))) => {
                     super::boundary::free_slip(ug, wg, u[b], w[b], gdx[b], gdz[b])
@@ -776,6 +784,12 @@ impl Simulation {
             Some(pd) => (pd.position(t), pd.velocity(t)),
             None => return,
         };
+        if let Some(pd) = &self.paddle {
+            // Central difference of the exact velocity (the absorber's correction is piecewise
+            // constant in time and adds none).
+            const EPS: f64 = 1e-4;
+            self.piston_ax = (pd.velocity(t + EPS) - pd.velocity(t - EPS)) / (2.0 * EPS);
+        }
         if let Some(a) = &self.absorber {
             xp += a.state.offset + a.state.du * (t - a.state.t_n);
             vp += a.state.du;

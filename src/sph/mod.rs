@@ -13,7 +13,7 @@
 //! | [`integrator`] | [`integrator::Simulation`]: forces, time step, symplectic step, checks |
 //! | [`gather`] | the interaction loop: one gather kernel, the pair interactions as types |
 //! | [`gauges`] | SWL elevation gauges and velocity probes |
-//! | [`vegetation`] | the vegetation drag hook (issue 5) |
+//! | [`vegetation`] | the vegetation drag hook |
 //! | [`run`] | [`run_case`]: a case end to end with outputs, checkpoints and resume |
 //!
 //! Entry points: [`run_case`] (what `meadow run` and `meadow validate` call), [`bench_case`] (the

@@ -138,7 +138,7 @@ fn io_err(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> RunError
     move |source| RunError::Io { context, source }
 }
 
-/// The built-in case text of the standard throughput case (issue 4 item 8) with `dp` substituted.
+/// The built-in case text of the standard throughput case (10 m × 0.5 m, damping 7–10 m) with `dp` substituted.
 pub const BENCH_CASE: &str = r#"
 name = "bench"
 [flume]
