@@ -661,7 +661,10 @@ fn shape_surface(sim: &mut Simulation, depth: f64, x_park: f64, eta: impl Fn(f64
 }
 
 /// The SWL elevation gauge on a flat lattice at rest (0.3 m deep, dp = 0.015 m, top particles
-/// at 0.3 − dp/2, so the material surface is at the still-water level) reads zero to ≪ dp.
+/// at 0.3 − dp/2, so the material surface is at the still-water level) reads zero to ≪ dp; so
+/// does the mass-column gauge wherever its reach 4h is clear of the walls (within 4h of the
+/// piston or end wall it misses the columns beyond the wall and reads high: 0.18 dp at 0.1 m
+/// from the piston with coefh 2.0, 4h = 0.17 m).
 #[test]
 fn swl_gauge_reads_flat_lattice_surface() {
     let depth = 0.3;
@@ -681,14 +684,20 @@ fn swl_gauge_reads_flat_lattice_surface() {
         let e = meadow::sph::gauges::elevation(&sim, &f, x);
         assert!(e.abs() < 0.02 * dp, "x = {x}: η = {e} m");
         // The mass column: the lattice's columns of depth/dp particles, dp² each, spaced dp.
-        let c = meadow::sph::gauges::column_elevation(&sim, &f, x);
-        assert!(c.abs() < 0.02 * dp, "x = {x}: column η = {c} m");
+        if x >= 4.0 * sim.par.h && f.length - x >= 4.0 * sim.par.h {
+            let c = meadow::sph::gauges::column_elevation(&sim, &f, x);
+            assert!(c.abs() < 0.02 * dp, "x = {x}: column η = {c} m");
+        }
     }
 }
 
 /// The SWL gauge on a static sinusoidal free surface η = a cos(2πx/λ) (a = 2 dp, λ = 40 dp,
 /// each lattice column shifted so that its material surface is exactly at η) reads η to a
-/// tenth of dp, and the amplitude (the Fourier coefficient over one wavelength) to 2 %.
+/// tenth of dp, and the amplitude (the Fourier coefficient over one wavelength) as the kernel
+/// smooths it: to first order in a the gauge's threshold surface is η convolved with the kernel,
+/// so the amplitude it reads is `a Ŵ(k)`, `Ŵ(k) = ∫ W(r) cos(k x) d²r` (the kernel's Fourier
+/// transform, by quadrature here; 0.985 at coefh 1.5, 0.973 at the default coefh 2.0 for this
+/// λ = 40 dp), to 0.5 % of a. The SWL gauge reads short waves low by that factor.
 #[test]
 fn swl_gauge_reads_sinusoidal_surface() {
     let depth = 0.3;
@@ -721,8 +730,30 @@ fn swl_gauge_reads_sinusoidal_surface() {
         worst / dp,
         amp
     );
+    // Ŵ(k) by the midpoint rule over the support (400 × 400 cells).
+    let (h, k) = (sim.par.h, 2.0 * std::f64::consts::PI / lam);
+    let kern = Wendland::new(h);
+    let m = 400;
+    let step = 4.0 * h / m as f64;
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..m {
+        for j in 0..m {
+            let (x, z) = (
+                -2.0 * h + (i as f64 + 0.5) * step,
+                -2.0 * h + (j as f64 + 0.5) * step,
+            );
+            let w = kern.w(x.hypot(z));
+            num += w * (k * x).cos();
+            den += w;
+        }
+    }
+    let smoothed = a * num / den;
+    eprintln!("sinusoid: a Ŵ(k) = {smoothed:.5} (Ŵ = {:.4})", num / den);
     assert!(worst < 0.1 * dp, "worst pointwise error {worst} m");
-    assert!((amp - a).abs() < 0.02 * a, "amplitude {amp} vs {a}");
+    assert!(
+        (amp - smoothed).abs() < 0.005 * a,
+        "amplitude {amp} vs a Ŵ(k) = {smoothed}"
+    );
     // (Not a test of the mass-column gauge: each shifted column holds floor((h + η)/dp) particles,
     // a staircase of the surface, so its mass is not h + η. The displaced Airy lattice below is
     // mass-consistent and tests both gauges.)

@@ -6,14 +6,17 @@
 //!   steps of dp/2; the surface is where `M` first drops below half the reference `0.5 m/dp² =
 //!   0.5 ρ0` (a point on a flat free surface sees half a kernel of fluid), located by linear
 //!   interpolation between the two samples around the crossing. The elevation reported is
-//!   `z_surface − depth` (relative to the still-water level).
+//!   `z_surface − depth` (relative to the still-water level). To first order in the wave's
+//!   steepness the crossing is the surface convolved with the kernel, so a wave of wavenumber k
+//!   reads `Ŵ(k) = ∫ W(r) cos(kx) d²r` of its height: 0.973 at λ = 40 dp with coefh 2.0 (0.985
+//!   with coefh 1.5; `tests/flume.rs`), 0.988 at λ = 60 dp, 0.996 at 110 dp.
 //! * Surge front (dam break): the largest `x` at which the same kernel-summed fluid mass reaches
 //!   half the deep-fluid value `0.5 ρ0` anywhere on the vertical — the leading edge of the
 //!   connected fluid, as Colagrossi & Landrini (2003) and DualSPHysics compare it, rather than the
 //!   largest particle `x` (a lone particle sums only `m W(0) = 7 ρ0 dp²/(4π h²)`, 0.28 ρ0 at
 //!   h = √2 dp and less for wider kernels, so spray cannot count). For a compact block whose last column sits at `x_c` the
 //!   half-mass edge is at `x_c + dp/2`, the block's material edge.
-//! * Mass-column elevation at `x` (`kind = "column"`, the default): the fluid volume of the
+//! * Mass-column elevation at `x` (`kind = "column"`): the fluid volume of the
 //!   particles, at the reference density, per unit length around `x`, minus the local still-water
 //!   depth. With `C_s(x) = Σ_b (m_b/ρ0) W₁(x − x_b; s)` and `W₁` the one-dimensional Wendland C2
 //!   kernel of width `s` (`W₁(q) = 5/(8s) (1 − q/2)³ (1 + 3q/2)`, `q = |x|/s ≤ 2`; Wendland 1995),
@@ -97,7 +100,9 @@ pub fn elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -> f64 {
     }
 }
 
-/// Mass-column elevation above the still-water level at `x` [m] (module doc).
+/// Mass-column elevation above the still-water level at `x` [m] (module doc). Within 4h of the
+/// piston or the end wall the wider of its two kernels reaches past the wall, misses columns and
+/// reads high (0.18 dp at 4h/1.7 from the wall on a lattice at rest).
 pub fn column_elevation(sim: &Simulation, flume: &Flume, x: f64) -> f64 {
     column_elevation_with(sim, x, flume.bed_z(x), flume.depth)
 }

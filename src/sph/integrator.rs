@@ -370,6 +370,8 @@ impl Simulation {
     pub fn restore(&mut self, p: Particles, clock: Clock) {
         self.p = p;
         self.clock = clock;
+        // As the step that ended at `clock.t` left it (`Simulation::piston`).
+        self.piston_ax = self.piston_acceleration(self.clock.t);
         self.sort(true);
     }
 
@@ -778,18 +780,23 @@ impl Simulation {
         self.sort(false);
     }
 
+    /// The piston's acceleration at `t` [m/s²]: a central difference of the paddle's exact
+    /// velocity (the absorber's correction is piecewise constant in time and adds none); 0
+    /// without a paddle.
+    fn piston_acceleration(&self, t: f64) -> f64 {
+        const EPS: f64 = 1e-4;
+        self.paddle.as_ref().map_or(0.0, |pd| {
+            (pd.velocity(t + EPS) - pd.velocity(t - EPS)) / (2.0 * EPS)
+        })
+    }
+
     /// Piston position and velocity at time `t`.
     fn piston(&mut self, t: f64) {
         let (mut xp, mut vp) = match &self.paddle {
             Some(pd) => (pd.position(t), pd.velocity(t)),
             None => return,
         };
-        if let Some(pd) = &self.paddle {
-            // Central difference of the exact velocity (the absorber's correction is piecewise
-            // constant in time and adds none).
-            const EPS: f64 = 1e-4;
-            self.piston_ax = (pd.velocity(t + EPS) - pd.velocity(t - EPS)) / (2.0 * EPS);
-        }
+        self.piston_ax = self.piston_acceleration(t);
         if let Some(a) = &self.absorber {
             xp += a.state.offset + a.state.du * (t - a.state.t_n);
             vp += a.state.du;
