@@ -113,9 +113,9 @@ fn hydrostatic(num: &Numerics, layers: usize) {
 /// free-surface adjustment that free-slip walls and α 0.001 hardly damp (with α 0.01 vmax falls
 /// to 0.003 m/s by 4 s); (2) a systematic overpressure of +30…50 Pa (rms 1.3 % of ρ0 g (h − z)
 /// below one kernel support 2h of the surface, worst 2.8 %; 5–12 % in the layers within 2h, where
-/// the free surface truncates the wider kernel). Dynamic boundaries at coefh 2.0 miss by as much
-/// (worst 14 % and a wall-penetrating corner); the dynamic-boundary test below runs them at
-/// coefh 1.5, where they pass.
+/// the free surface truncates the wider kernel). Dynamic boundaries at coefh 2.0 miss as well
+/// (worst 7.6 % at 1.5 s, 14 % at 2.5–4 s, beside the walls); the dynamic-boundary test below
+/// runs them at coefh 1.5, where they pass.
 #[test]
 #[ignore]
 fn hydrostatic_tank_settles_with_mdbc_free_slip() {

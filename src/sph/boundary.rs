@@ -23,11 +23,15 @@
 //! ```
 //!
 //! (the Taylor expansion `ρ_j = ρ_g − ∇ρ_g·dr_j` inserted into the three kernel sums). Where the
-//! matrix is near-singular (`|det A| < 10⁻³`) or ill conditioned (`dp² ‖A‖∞ ‖A⁻¹‖∞ > 50`: fluid
-//! on one side of the support only, a ghost node near the free surface, behind the piston or in a
-//! corner) the zeroth-order Shepard value `Σ m W / Σ V W` is used, and where the ghost node sees
-//! hardly any fluid (`Σ V W < 0.1`) that value is floored at ρ0, so that a wall above the water
-//! never pulls fluid up.
+//! matrix is near-singular (`|det A| < 10⁻³`: too few fluid neighbours, or fluid on one side of
+//! the support only — a ghost node near the free surface, behind the piston or in a corner) or
+//! ill conditioned (`dp² ‖A‖∞ ‖A⁻¹‖∞ > 50`) the zeroth-order Shepard value `Σ m W / Σ V W` is
+//! used, and where the ghost node sees hardly any fluid (`Σ V W < 0.1`) that value is floored at
+//! ρ0, so that a wall above the water never pulls fluid up. (The condition-number guard is
+//! DualSPHysics'. On lattice supports cut by a straight edge or a corner, scanned at coefh 2 for
+//! edge distances 0.5–5 dp, it never acts before the other two — the condition number passes 50
+//! only where `Σ V W` is already below 0.1 — so it guards irregular particle clouds only; the
+//! pressure cloning below is what keeps the deep layers bounded.)
 //!
 //! The boundary particle then gets the ghost's pressure plus the pressure difference the fluid's
 //! own momentum balance puts between the two points, **pressure cloning**
@@ -299,9 +303,10 @@ mod tests {
         assert_eq!(s.ghost_density(0.02, 1000.0), 1000.0);
     }
 
-    /// A ghost node that sees fluid on one side only (a corner of the support, as behind the
-    /// piston): the first-order matrix is singular or ill conditioned and the Shepard value is used, so a
-    /// density gradient in the fluid is not extrapolated across the empty part of the support.
+    /// A ghost node that sees fluid on one side only (a sliver at the edge of its support, as
+    /// behind the piston): the first-order matrix is near-singular (det 3.4e-4) and the Shepard
+    /// value is used, so a density gradient in the fluid is not extrapolated across the empty
+    /// part of the support.
     #[test]
     fn one_sided_support_falls_back_to_shepard() {
         let dp = 0.02;
@@ -329,6 +334,24 @@ mod tests {
         let got = s.ghost_density(dp, 1000.0);
         let want = shepard.0 / shepard.1;
         assert!((got - want).abs() < 1e-9, "{got} vs Shepard {want}");
+    }
+
+    /// An invertible (det 5 × 10⁻³) but ill-conditioned matrix (dp² ‖A‖∞ ‖A⁻¹‖∞ = 400 with
+    /// dp = 0.02) falls back to the Shepard value `b₀ / a₀₀`; with dp = 10⁻⁴ (condition 0.01) the
+    /// same sums give the first component of `A⁻¹ b`, which an off-diagonal `a₀₁` makes differ
+    /// from Shepard's: `(b₀ − a₀₁ b₁/a₁₁) / a₀₀`.
+    #[test]
+    fn ill_conditioned_matrix_falls_back_to_shepard() {
+        let s = GhostSums {
+            a: [[0.5, 1.0e-4, 0.0], [0.0, 1.0e-4, 0.0], [0.0, 0.0, 100.0]],
+            b: [505.0, 1.0e-4, 0.0],
+            ..GhostSums::default()
+        };
+        // det = 0.5 · 1e-4 · 100; ‖A‖∞ = 100; A⁻¹ rows (2, −2, 0), (0, 1e4, 0), (0, 0, 0.01).
+        let shepard = 505.0 / 0.5;
+        let first_order = (505.0 - 1.0e-4 * (1.0e-4 / 1.0e-4)) / 0.5;
+        assert!((s.ghost_density(0.02, 1000.0) - shepard).abs() < 1e-9);
+        assert!((s.ghost_density(1.0e-4, 1000.0) - first_order).abs() < 1e-9);
     }
 
     /// Pressure cloning: a bed particle a distance d under its ghost node gets the hydrostatic
