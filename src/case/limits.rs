@@ -12,7 +12,10 @@
 //!   bare-flume loss of a regular wave is ~0.3 %/m at L = 110 dp (T 2 s, h 0.4 m), and grows as
 //!   the kernel (support 5.7 dp) becomes a sizeable fraction of the wavelength.
 //! * Gauges: an elevation gauge or velocity probe inside the damping zone reads waves the zone is
-//!   removing.
+//!   removing; an SWL elevation gauge where the still water is shallower than two smoothing
+//!   lengths (2h = 2 coefh √2 dp) has no full kernel of fluid above the bed to scan from, and
+//!   reads noise or a dry bed (on the quick tier's 1:30 beach, h/dp 8 offshore, it read Hrms up to
+//!   0.3 m in 0.24 m of water).
 use super::Case;
 use super::CaseError;
 use crate::theory::dispersion::{biesel, wavenumber};
@@ -92,6 +95,28 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
             }
         }
     }
+    // The SWL gauge scans up from bed + h (`crate::sph::gauges::elevation`): in still water
+    // shallower than 2h it has no full kernel of fluid to start from and reads noise or a dry bed.
+    let h = case.numerics.coefh * std::f64::consts::SQRT_2 * dp;
+    for g in case
+        .gauges
+        .iter()
+        .filter(|g| g.kind == super::gauges::GaugeKind::Elevation)
+    {
+        let still = case.flume.depth - case.flume.bed_z(g.x);
+        if still < 2.0 * h {
+            warnings.push(format!(
+                "gauge `{}` at x = {} m: still-water depth {still:.3} m is under two smoothing \
+                 lengths (2h = {:.3} m with numerics.coefh = {} and particles.dp = {dp} m): the \
+                 SWL elevation gauge cannot resolve the surface there; use kind = \"column\" or \
+                 a finer dp",
+                g.name,
+                g.x,
+                2.0 * h,
+                case.numerics.coefh
+            ));
+        }
+    }
     Ok(warnings)
 }
 
@@ -151,6 +176,38 @@ mod tests {
         assert!(
             w.iter()
                 .any(|w| w.contains("`far`") && w.contains("damping")),
+            "{w:?}"
+        );
+    }
+
+    /// An elevation gauge on a beach where the still water is shallower than 2h is warned,
+    /// naming the gauge, the depth and 2h; a mass-column gauge there is not.
+    #[test]
+    fn elevation_gauges_in_water_shallower_than_two_smoothing_lengths_are_warned() {
+        let c = super::super::CaseFile::from_toml(
+            "[flume]\nlength = 10.0\ndepth = 0.5\nbed = [[0.0, 0.0], [2.0, 0.0], [10.0, 0.6]]\n\
+             [particles]\ndp = 0.025\n[wavemaker]\nkind = \"regular\"\nheight = 0.05\n\
+             period = 1.5\n[[gauges]]\nname = \"deep\"\nx = 1.0\n[[gauges]]\nname = \"beach\"\n\
+             x = 6.0\n[[gauges]]\nname = \"col\"\nx = 6.0\nkind = \"column\"\n",
+        )
+        .unwrap()
+        .validate("t")
+        .unwrap();
+        // At x = 6 m the bed is at 0.3 m: 0.2 m of water; 2h = 2 · 2.0 · √2 · 0.025 = 0.141 m at
+        // the default coefh 2.0 (no warning); with coefh 3.0, 2h = 0.212 m: warned.
+        let w = check(&c).unwrap();
+        assert!(w.iter().all(|w| !w.contains("`deep`")), "{w:?}");
+        let mut c = c;
+        c.numerics.coefh = 3.0;
+        let w = check(&c).unwrap();
+        assert!(
+            w.iter()
+                .any(|w| w.contains("`beach`") && w.contains("0.200") && w.contains("0.212")),
+            "{w:?}"
+        );
+        assert!(
+            w.iter()
+                .all(|w| !w.contains("`col`") && !w.contains("`deep`")),
             "{w:?}"
         );
     }
