@@ -471,23 +471,22 @@ fn beach_slopes_give_piecewise_linear_bed() {
     assert!((f.bed_z(8.0) - 0.2).abs() < 1e-12);
 }
 
-/// Regular waves from a first-order piston (depth 0.3 m, dp = 0.015 m so depth/dp = 20, H = 0.03
-/// m, T = 1.2 s, L = 1.770 m by the linear dispersion relation), default numerics (coefh 1.5,
-/// α 0.001; see [`meadow::case::flume::NumericsFile`]), c0 = 10 √(g h) to halve the steps (the
-/// orbital velocities are < 1 % of c0):
+/// Regular waves from a first-order piston (depth 0.3 m, dp = 0.025 m so depth/dp = 12, the full
+/// validation tier's resolution; H = 0.03 m, T = 1.2 s, L = 1.770 m = 71 dp by the linear
+/// dispersion relation), default numerics (mDBC free-slip walls, coefh 2.0, α 0.001; see
+/// [`meadow::case::flume::NumericsFile`]), c0 = 10 √(g h) as in the validation cases (the orbital
+/// velocities are < 1 % of c0):
 ///
 /// - the incident wave height, separated from the reflected wave by Goda & Suzuki (1976) over the
 ///   gauge pairs (1.8, 2.2) m and (2.2, 2.65) m, i.e. one to 1.5 wavelengths from the paddle, is
-///   within 10 % of the target;
+///   within 3 % of the target (measured +0.7 % and +0.0 %, Kr 0.011 and 0.013, k +0.9 %; about
+///   90 s on 2 cores);
 /// - the damping zone (Altomare et al. 2017, from 3.0 m, 1.1 L long) reflects less than 10 %;
 /// - the wavenumber from the incident phases at 1.8 and 2.65 m is within 3 % of the dispersion
 ///   relation's.
 ///
 /// Window: the last 3 whole periods (6.0–9.6 s), when the reflected wave from the zone has
-/// arrived. ≈ 2 min in release on 2 cores. Measured on this machine (10 m flume, 8 s, coefsound 20,
-/// gauges' fundamental before reflections): coefh 1.5, α 0.001: H/H0 = 0.967, 0.957, 0.941, 0.917
-/// at 0.5, 1, 2, 3 m, k −0.2 %; α 0.01: 0.948, 0.908 (1.5 m), 0.886, 0.839; coefh 1.0, α 0.001:
-/// 0.896, 0.857, 0.823, 0.793 and k −6.4 %; coefh 1.2, α 0.001: 0.954, 0.940, 0.934, 0.907, k −1.5 %.
+/// arrived.
 #[test]
 fn regular_waves_reach_target_height() {
     let (x1, x2, x3) = (1.8, 2.2, 2.65);
@@ -498,7 +497,7 @@ fn regular_waves_reach_target_height() {
         depth = 0.3
         damping = {{ x_start = 3.0 }}
         [particles]
-        dp = 0.015
+        dp = 0.025
         [numerics]
         coefsound = 10.0
         [wavemaker]
@@ -569,7 +568,7 @@ fn regular_waves_reach_target_height() {
     let k = dphi / (x2 - x1);
     eprintln!("k from incident phases {k:.3} 1/m, theory {:.3}", d.k);
     for r in [&r1, &r2] {
-        assert!((height(r) - 0.03).abs() / 0.03 < 0.10, "H {}", height(r));
+        assert!((height(r) - 0.03).abs() / 0.03 < 0.03, "H {}", height(r));
         assert!(r.kr < 0.10, "Kr {}", r.kr);
     }
     assert!((k - d.k).abs() / d.k < 0.03, "k {k} vs {}", d.k);
@@ -819,6 +818,10 @@ fn canopy_outline_follows_the_bed() {
 /// linear shallow-water form) the piston takes the returning wave in, and the incident height stays
 /// at the target: within 15 % of H (the flume's own loss at this resolution included) and steady
 /// to 5 % between 10–15 s and 15–20 s, while the reflected one is the wall's (Kr > 0.75).
+/// Default c0 (20 √(g h)), ≈ 6 min on 2 cores: at 10 √(g h), the validation cases' value, the
+/// correction stroke passes its default limit 0.2 h at 18.3 s, and with the limit at 0.1 m the
+/// absorbed incident wave reads −13.7 % (10–15 s) and −15.4 % (15–20 s), Kr 0.95–0.98 (not yet
+/// understood; no validation case uses absorption).
 #[test]
 fn absorbing_piston_takes_in_the_returning_wave() {
     let run = |absorb: bool| {
