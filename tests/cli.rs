@@ -23,6 +23,7 @@ fn every_subcommand_has_help() {
         "bench",
         "validate",
         "report",
+        "dambreak",
     ] {
         assert!(text.contains(sub), "`meadow --help` does not list {sub}");
         let out = meadow().args([sub, "--help"]).output().unwrap();

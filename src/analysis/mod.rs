@@ -11,12 +11,15 @@
 //! * [`reflection`] — incident/reflected separation, Goda & Suzuki (1976) for two gauges and
 //!   Mansard & Funke (1980) for three;
 //! * [`decay`] — least-squares fits of the vegetation decay laws `H0/H = 1 + βx` (Dalrymple et al.
-//!   1984; Mendez & Losada 2004) and `H = H0 e^(−k x)`.
+//!   1984; Mendez & Losada 2004) and `H = H0 e^(−k x)`;
+//! * [`front`] — dam-break surge-front records `Z*(T*)`: interpolation, the front speed fitted
+//!   over a range of `Z*`, and the lead of one record over another.
 //!
 //! Every fallible function returns [`AnalysisError`], whose message names the problem and the value.
 //! All sums run in a fixed order, so results are bitwise reproducible whatever the thread count.
 
 pub mod decay;
+pub mod front;
 pub mod harmonics;
 pub mod moments;
 pub mod reflection;
@@ -237,6 +240,18 @@ pub enum AnalysisError {
         index: usize,
         /// The value.
         value: f64,
+    },
+    /// A value asked of a record lies outside what the record covers.
+    #[error("{what} = {value}: outside the record, which covers [{lo}, {hi}]")]
+    NotCovered {
+        /// What was asked (e.g. `T*`, `Z* level`).
+        what: String,
+        /// The value asked.
+        value: f64,
+        /// Smallest value the record covers.
+        lo: f64,
+        /// Largest value the record covers.
+        hi: f64,
     },
     /// Too few points for a fit.
     #[error("{n} points: the decay fit needs at least {needed} with distinct x")]

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 pub mod analyse;
 pub mod bench;
+pub mod dambreak;
 pub mod decay;
 pub mod paddle;
 pub mod reflection;
@@ -43,6 +44,8 @@ pub enum Command {
     Validate(validate::Args),
     /// Redraw a finished run's figures without re-running it.
     Report(report::Args),
+    /// The dam-break checks: front speed, lead over Martin & Moyce, resolution, DualSPHysics.
+    Dambreak(dambreak::Args),
 }
 
 /// Run the chosen subcommand. Errors are reported by `main`; a subcommand may also ask for a
@@ -58,5 +61,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Bench(a) => bench::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Report(a) => report::run(a),
+        Command::Dambreak(a) => dambreak::run(a),
     }
 }

@@ -5,6 +5,7 @@
 //! Plotting works on saved time series and spectra only; it never sees particles except through
 //! the snapshot arrays handed to it.
 
+pub mod dam_break;
 pub mod paddle;
 pub mod snapshot;
 pub mod spectrum;

@@ -15,11 +15,13 @@
 //! | [`gauges`] | SWL elevation gauges and velocity probes |
 //! | [`vegetation`] | the vegetation drag hook |
 //! | [`run`] | [`run_case`]: a case end to end with outputs, checkpoints and resume |
+//! | [`dam_break`] | the dam break (Martin & Moyce 1952; DualSPHysics' example): geometry, front record, references |
 //!
 //! Entry points: [`run_case`] (what `meadow run` and `meadow validate` call), [`bench_case`] (the
 //! standard throughput case of `meadow bench`), [`validation_bench_case`] (its validation-numerics
 //! preset), and [`integrator::Simulation`] for tests.
 pub mod boundary;
+pub mod dam_break;
 pub mod eos;
 pub mod gather;
 pub mod gauges;
