@@ -170,8 +170,8 @@ fn hydrostatic_tank_settles_with_mdbc_no_slip() {
 ///   experiment's gate opens in finite time, so an instantaneous release leads it; peers lead by
 ///   10–17 %; it must never lag).
 ///
-/// Measured (≈ 50 s in release on one thread): speed 1.1508 against 1.1298 (+1.9 %); leads
-/// +9.0 / +13.4 / +11.6 % at T* 0.832 / 1.219 / 1.997. For the note, the same with
+/// Measured (≈ 13 s in release on 2 threads): speed 1.1564 against 1.1298 (+2.4 %); leads
+/// +8.9 / +13.2 / +11.7 % at T* 0.832 / 1.219 / 1.997. For the note, the same with
 /// DualSPHysics' numerics (DBC, coefh 1, α 0.02, coefsound 20, Fourtakas δ 0.1, 3 layers): speed
 /// 1.1231 (−0.6 %), leads +12.4 / +15.6 / +12.4 %. Against Martin & Moyce's table
 /// (`MM1952_table`, informational: speed 1.2055) the default front is −4.5 % in speed and leads
@@ -329,6 +329,31 @@ fn one_and_two_threads_are_bitwise_equal() {
         .zip(&b.rho)
         .all(|(p, q)| p.to_bits() == q.to_bits()));
     assert_eq!(a, b);
+}
+
+/// With particle shifting on (`numerics.shifting = 2`) 1 and 2 threads still give bitwise the
+/// same state after 300 steps, the particles moved (the shift is not a no-op: the state differs
+/// from the unshifted run's) and the mass is unchanged (shifting moves particles, nothing else).
+#[test]
+fn shifting_is_bitwise_reproducible_and_moves_particles() {
+    let mut case = small_wave_case(1.0);
+    let plain = case.clone();
+    case.numerics.shifting = 2.0;
+    let run = |c: &meadow::case::Case, n: usize| {
+        pool(n).install(|| {
+            let mut sim = meadow::sph::simulation_for(c).unwrap();
+            let m0 = sim.fluid_mass();
+            for _ in 0..300 {
+                sim.step().unwrap();
+            }
+            assert_eq!(sim.fluid_mass(), m0);
+            sim.p
+        })
+    };
+    let (a, b) = (run(&case, 1), run(&case, 2));
+    assert_eq!(a, b);
+    let c = run(&plain, 2);
+    assert!(a.x.iter().zip(&c.x).any(|(p, q)| p != q));
 }
 
 /// A run resumed from its checkpoint (taken at 0.36 s of 0.6 s) ends with a `gauges.csv` that is

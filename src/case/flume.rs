@@ -362,6 +362,10 @@ pub enum Slip {
 ///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348) — predicts
 ///   several per cent of height lost per metre. With mDBC and coefh 2, α = 0 changes the loss by
 ///   less than 0.01 %/m and is kept off only for robustness.
+/// - **Particle shifting off** (`shifting = 0`; [`crate::sph::terms::shifting`]). With A = 2 and
+///   the surface band left unshifted it removes the T = 2 s wave's loss along the flume (0.45 →
+///   0.06 %/m at h/dp 12) but lowers the generated wave by 0.8 % and does not help a T = 1.2 s
+///   wave (kh 1.55), which loses ~2 %/m either way; the table is in that module.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsFile {
@@ -388,6 +392,13 @@ pub struct NumericsFile {
     /// Weigh each particle's vegetation drag by its cell's fraction inside the canopy
     /// (`crate::sph::vegetation`, *Particle cells*; default false: a particle is a point).
     pub canopy_cells: Option<bool>,
+    /// Particle shifting coefficient A (Lind et al. 2012 with Skillen et al. 2013's
+    /// D = A h |v| Δt; `crate::sph::terms::shifting`), 0 (off) to 6; default 0 (off; the
+    /// bare-flume table there says why).
+    pub shifting: Option<f64>,
+    /// Divergence of position below which a particle counts as free surface and is not shifted
+    /// (1 to 2; default 1.8).
+    pub shifting_surface: Option<f64>,
 }
 
 /// Validated numerical parameters.
@@ -415,6 +426,10 @@ pub struct Numerics {
     pub ccsph_min_det: Option<f64>,
     /// Vegetation drag weighted by particle-cell fractions.
     pub canopy_cells: bool,
+    /// Particle shifting coefficient A (0: off).
+    pub shifting: f64,
+    /// Free-surface threshold of shifting (divergence of position).
+    pub shifting_surface: f64,
 }
 
 impl Numerics {
@@ -475,6 +490,21 @@ impl NumericsFile {
                 .transpose()?,
             boundary: self.boundary.unwrap_or(BoundaryModel::Mdbc),
             canopy_cells: self.canopy_cells.unwrap_or(false),
+            shifting: check_range(
+                "numerics.shifting",
+                self.shifting.unwrap_or(0.0),
+                0.0,
+                6.0,
+                "",
+            )?,
+            shifting_surface: check_range(
+                "numerics.shifting_surface",
+                self.shifting_surface
+                    .unwrap_or(crate::sph::terms::shifting::DIVR_SURFACE),
+                1.0,
+                2.0,
+                "",
+            )?,
             slip: match (self.boundary, self.slip) {
                 (Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::FreeSlip),
                 (_, Some(Slip::FreeSlip)) => {

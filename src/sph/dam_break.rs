@@ -88,7 +88,7 @@ impl DamBreak {
 
 /// The numerics of DualSPHysics 5.4's CaseDambreakVal2D in meadow's terms: dynamic boundary
 /// particles (no-slip), coefh 1.0, coefsound 20, artificial viscosity α = 0.02, Fourtakas density
-/// diffusion δ = 0.1, CFL 0.2. (Its Verlet time stepping has no counterpart here: meadow steps
+/// diffusion δ = 0.1, CFL 0.2, no shifting. (Its Verlet time stepping has no counterpart here: meadow steps
 /// with the symplectic scheme.) Use 3 boundary layers (they fill 2h = 2.83 dp).
 pub fn dualsphysics_numerics() -> Numerics {
     NumericsFile {
@@ -100,6 +100,7 @@ pub fn dualsphysics_numerics() -> Numerics {
         delta: Some(0.1),
         boundary: Some(BoundaryModel::Dbc),
         slip: Some(Slip::NoSlip),
+        shifting: Some(0.0),
         ..NumericsFile::default()
     }
     .validate()

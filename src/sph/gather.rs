@@ -193,6 +193,8 @@ pub struct Consts {
     pub eta2: f64,
     /// `ρ0 g / c0²` (Fourtakas), 0 otherwise.
     pub rhoh_per_m: f64,
+    /// Whether the shifting sums ([`terms::shifting::pair`]) are accumulated.
+    pub shift: bool,
 }
 
 /// Forces on a fluid particle (acceleration, density rate, viscous dt bound).
@@ -206,6 +208,12 @@ pub struct FluidOut {
     pub drho: f64,
     /// `max_b |v_ab·r_ab/(r_ab² + η²)|` (Monaghan & Kos 1999).
     pub visc: f64,
+    /// Concentration gradient ∂C/∂x of particle shifting (0 without shifting).
+    pub gcx: f64,
+    /// ∂C/∂z.
+    pub gcz: f64,
+    /// Divergence of position ∇·r (0 without shifting).
+    pub divr: f64,
 }
 
 /// A fluid receiver: its values and its sums.
@@ -355,6 +363,12 @@ impl Pair for FluidFluid<'_> {
             d += terms::diffusion::antuono_pair(c.km, ib, gdot);
         }
         o.drho += kf * (terms::continuity::pair(acc.rm, ib, dotc) + d);
+        if c.shift {
+            let (gx, gz, dv) = terms::shifting::pair(c.m * ib, kf, dx, dz, r2);
+            o.gcx += gx;
+            o.gcz += gz;
+            o.divr += dv;
+        }
         let v = (dot * inv).abs();
         if v > o.visc {
             o.visc = v;
@@ -430,6 +444,12 @@ impl Pair for FluidWall<'_> {
         o.ax += sp * cx + sv * dx;
         o.az += sp * cz + sv * dz;
         o.drho += kf * terms::continuity::pair(acc.rm, ib, dotc);
+        if c.shift {
+            let (gx, gz, dv) = terms::shifting::pair(c.m * ib, kf, dx, dz, r2);
+            o.gcx += gx;
+            o.gcz += gz;
+            o.divr += dv;
+        }
         let v = (dot * inv).abs();
         if v > o.visc {
             o.visc = v;

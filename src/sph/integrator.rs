@@ -95,6 +95,10 @@ pub struct Params {
     pub boundary: BoundaryModel,
     /// Wall slip (mDBC).
     pub slip: Slip,
+    /// Particle shifting coefficient A ([`terms::shifting`]; 0: off).
+    pub shifting: f64,
+    /// Its free-surface threshold.
+    pub shifting_surface: f64,
 }
 
 impl Params {
@@ -130,6 +134,8 @@ impl Params {
             rho_bounds: (0.7 * num.rho0, 1.3 * num.rho0),
             boundary: num.boundary,
             slip: num.slip,
+            shifting: num.shifting,
+            shifting_surface: num.shifting_surface,
         }
     }
 
@@ -494,6 +500,7 @@ impl Simulation {
             km: par.diff_k * par.mass,
             eta2: par.eta2,
             rhoh_per_m: par.rhoh_per_m,
+            shift: par.shifting > 0.0,
         };
         let (kgc, grad): (&[[f64; 3]], &[(f64, f64)]) = (
             if par.ccsph { &self.kgc } else { &[] },
@@ -868,8 +875,9 @@ impl Simulation {
             let p = &mut self.p;
             veg.apply(&p.x[nb..], &p.z[nb..], &mut p.u[nb..], &mut p.w[nb..], dt);
         }
-        // Drift and density.
+        // Drift (plus the shifting displacement from the n+½ sums) and density.
         {
+            let (sa, h, ts) = (self.par.shifting, self.par.h, self.par.shifting_surface);
             let p = &mut self.p;
             let (xs, zs) = (&mut p.x[nb..], &mut p.z[nb..]);
             let (us, ws, rs) = (&p.u[nb..], &p.w[nb..], &mut p.rho[nb..]);
@@ -879,6 +887,14 @@ impl Simulation {
                 .for_each(|(x, z, u, w, r, r0, o)| {
                     *x += half * u;
                     *z += half * w;
+                    if sa > 0.0 {
+                        let speed = (u * u + w * w).sqrt();
+                        let (sx, sz) = terms::shifting::displacement(
+                            sa, h, speed, dt, o.gcx, o.gcz, o.divr, ts,
+                        );
+                        *x += sx;
+                        *z += sz;
+                    }
                     let eps = -(o.drho / *r) * dt;
                     *r = r0 * (2.0 - eps) / (2.0 + eps);
                 });

@@ -155,6 +155,7 @@ cfl = 0.2
 viscosity = 0.01
 diffusion = "fourtakas"
 delta = 0.1
+shifting = 0.0
 [wavemaker]
 kind = "irregular"
 order = 2

@@ -6,4 +6,5 @@ pub mod continuity;
 pub mod damping;
 pub mod diffusion;
 pub mod pressure;
+pub mod shifting;
 pub mod viscosity;
