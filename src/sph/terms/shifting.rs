@@ -13,9 +13,11 @@
 //!   227, 8417–8436: `∇·r_a = −Σ_b V_b r_ab·∇_a W_ab`, 2 in a full 2D support, about 1 on the
 //!   surface) is below a threshold (`numerics.shifting_surface`, default 1.8) are not shifted:
 //!   there the support is truncated, `∇C` points into the fluid, and Fick's law would push the
-//!   surface outwards. DualSPHysics instead scales shifting by `(∇·r − 1.5)/(2 − 1.5)` (Mokos
-//!   2013, PhD thesis, University of Manchester); on the bare flume below that ramp shifts the
-//!   band 1.5–1.8 and costs the generated wave 3 % of its height, so meadow takes a step.
+//!   surface outwards. DualSPHysics instead scales shifting by a free-surface factor that ramps
+//!   with ∇·r (Mokos 2013, PhD thesis, University of Manchester, as DualSPHysics' wiki documents
+//!   it; its 2D constants were not checked here). The ramp tried below, linear from ∇·r = 1.5
+//!   to 2, shifts the band 1.5–1.8 and costs the generated wave 3 % of its height, so meadow takes
+//!   a step.
 //!
 //! **Measured** (`examples/flume_accuracy.rs`: regular waves H 0.06 m, T 2 s, h 0.4 m,
 //! second-order paddle, 12 m flume damped from 8 m, coefsound 10, mDBC free slip, coefh 2;
@@ -25,7 +27,7 @@
 //! | h/dp | shifting | incident 2A/H − 1 | loss %/m | k vs linear |
 //! |---|---|---|---|---|
 //! | 8 | off | −1.24 % | 0.66 | −1.05 % |
-//! | 8 | A 2, DualSPHysics ramp 1.5–2 | −4.34 % | 0.05 | −1.17 % |
+//! | 8 | A 2, linear ramp 1.5–2 | −4.34 % | 0.05 | −1.17 % |
 //! | 8 | A 1 / 4, same ramp | −3.06 / −4.86 % | 0.27 / −0.06 | −1.05 / −1.60 % |
 //! | 8 | A 2, step at 1.7 | −4.11 % | −0.03 | −1.37 % |
 //! | 8 | A 2, step at 1.8 | −1.91 % | 0.00 | −1.02 % |
@@ -58,8 +60,6 @@ pub fn pair(vb: f64, kf: f64, dx: f64, dz: f64, r2: f64) -> (f64, f64, f64) {
     (s * dx, s * dz, -s * r2)
 }
 
-/// Full-support divergence of position in 2D.
-pub const DIVR_FULL: f64 = 2.0;
 /// The default surface threshold: particles with a smaller divergence of position are not
 /// shifted (see the module doc for how it was chosen).
 pub const DIVR_SURFACE: f64 = 1.8;
