@@ -109,9 +109,9 @@ fn hydrostatic(num: &Numerics, layers: usize) {
 /// The default numerics: mDBC walls with free slip, coefh 2.0, α 0.001.
 ///
 /// NOT MET, hence ignored. After 1.5 s the worst relative pressure error below the top 3 layers
-/// is 10 % (limit 2 %) and vmax 0.051 m/s (limit 0.044); after 4 s 7 % and 0.025 m/s. (With
-/// density diffusion off in the free-surface band, `diffusion_surface = 1.9`: 12.6 % and
-/// 0.047 m/s at 1.5 s.) Two parts,
+/// is 12.6 % (limit 2 %) and vmax 0.047 m/s (limit 0.044). (With density diffusion applied up
+/// to the free surface, `diffusion_surface = 0`: 10 % and 0.051 m/s at 1.5 s, 7 % and
+/// 0.025 m/s after 4 s.) Two parts,
 /// measured (`examples/hydro_dbg.rs` prints them against time): (1) a seiche of the initial
 /// free-surface adjustment that free-slip walls and α 0.001 hardly damp (with α 0.01 vmax falls
 /// to 0.003 m/s by 4 s); (2) a systematic overpressure of +30…50 Pa (rms 1.3 % of ρ0 g (h − z)
@@ -224,12 +224,13 @@ fn dam_break_front_speed_and_lead_against_martin_moyce() {
 }
 
 /// A linear standing wave (T 1.2 s in 0.5 m of water, kh 1.52, a 0.02 m, one wavelength of
-/// tank at h/dp 8, 10 periods, the defaults with coefsound 10 and density diffusion off in the
+/// tank at h/dp 8, 10 periods, the defaults with coefsound 10: density diffusion off in the
 /// free-surface band, `diffusion_surface = 1.9`) keeps its energy as a viscous fluid of the
 /// artificial viscosity's ν would: the modal amplitude's decay
 /// rate γ is positive (a closed tank must not feed the wave) and at most 1.25 × Lamb's
 /// `2 ν k²` with Monaghan's `ν = α h c0 / 8` ([`meadow::sph::standing_wave`]). Density diffusion
-/// applied up to the free surface (the present default) fails this: 3.7 × Lamb's rate here
+/// applied up to the free surface (`diffusion_surface = 0`, the earlier default) fails this:
+/// 3.7 × Lamb's rate here
 /// (3.0 %/m as a progressive wave), 2.0 %/m at h/dp 12.
 #[test]
 fn standing_wave_loses_no_more_than_its_viscosity() {
@@ -242,7 +243,6 @@ fn standing_wave_loses_no_more_than_its_viscosity() {
     };
     let num = Numerics {
         coefsound: 10.0,
-        diffusion_surface: meadow::sph::terms::diffusion::DIVR_SURFACE,
         ..Numerics::default()
     };
     let d = pool(1).install(|| wave.run(&num)).unwrap();

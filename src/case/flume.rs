@@ -6,7 +6,8 @@
 //! `z = 0` at the paddle and the still-water level (SWL) at `z = depth`.
 //!
 //! The `[numerics]` defaults: mDBC walls with free slip, coefh = 2.0, coefsound = 20, CFL = 0.2,
-//! Monaghan α = 0.001, Fourtakas density diffusion δ = 0.1, ρ0 = 1000 kg/m³. [`NumericsFile`]
+//! Monaghan α = 0.001, Fourtakas density diffusion δ = 0.1 (off in the free-surface band,
+//! ∇·r < 1.9), ρ0 = 1000 kg/m³. [`NumericsFile`]
 //! gives the bare-flume scan they were chosen on.
 use super::{check_positive, check_range, CaseError};
 use serde::{Deserialize, Serialize};
@@ -356,14 +357,12 @@ pub enum Slip {
 ///   over-damp gravity waves. Wider kernels (2.25, 2.5) did not help further (0.8 %/m), and the
 ///   kernel-gradient correction (`ccsph_min_det`) let the waves grow (an energy source at the
 ///   wall–free-surface corner), so it is off.
-/// - **Density diffusion up to the free surface** (`diffusion_surface = 0`) is still the default,
-///   though it is the largest loss of a short wave: a T 1.2 s standing wave (kh 1.54, λ = 49 dp
-///   at h/dp 12) loses the equivalent of 2.0 %/m with it, 0.54 %/m with the term off where
-///   ∇·r < 1.9 (`diffusion_surface = 1.9`; in the bare flume that wave arrives −3.0 % at 7 m
-///   instead of −12.5 %). With 1.9 the quick tier's Løvås–Tørum run stopped at 30.5 s on a
-///   particle in the swash of its 1:30 beach (density 660 kg/m³): a thin sheet of surface-band
-///   particles gets no diffusion; with the guard now in the option (the term comes back where
-///   a band particle's density strays from ρ0) that run goes through. Table and status in
+/// - **No density diffusion in the free-surface band** (`diffusion_surface = 1.9`, the
+///   default; 0 applies it everywhere). With it up to the surface it is the largest loss of a
+///   short wave: a T 1.2 s standing wave (kh 1.54, λ = 49 dp at h/dp 12) loses the equivalent of
+///   2.0 %/m, 0.54 %/m with the term off where ∇·r < 1.9; in the bare flume that wave arrives
+///   −3.0 % at 7 m instead of −12.5 %. A guard gives the term back to a band particle whose
+///   density strays from ρ0 (a thin swash sheet). Table, guard and cost in
 ///   [`crate::sph::terms::diffusion`].
 /// - **α = 0.001** (the default). Monaghan's artificial viscosity acts as a kinematic viscosity
 ///   ν = α h c0 / (2(d + 2)) = α h c0 / 8 in 2D (Monaghan 2005, Rep. Prog. Phys. 68, 1703). At
@@ -410,9 +409,8 @@ pub struct NumericsFile {
     /// (1 to 2; default 1.8).
     pub shifting_surface: Option<f64>,
     /// Divergence of position below which a particle's density diffusion is switched off
-    /// (the free-surface band; 1 to 2, or 0 = diffusion everywhere; default 0. 1.9,
-    /// `crate::sph::terms::diffusion::DIVR_SURFACE`, is what the table there recommends; it is
-    /// not the default until the whole quick tier has run with it, see there).
+    /// (the free-surface band; 1 to 2, or 0 = diffusion everywhere; default 1.9,
+    /// `crate::sph::terms::diffusion::DIVR_SURFACE`, chosen on the table there).
     pub diffusion_surface: Option<f64>,
 }
 
@@ -523,7 +521,8 @@ impl NumericsFile {
                 "",
             )?,
             diffusion_surface: match self.diffusion_surface {
-                None | Some(0.0) => 0.0,
+                None => crate::sph::terms::diffusion::DIVR_SURFACE,
+                Some(0.0) => 0.0,
                 Some(t) => check_range("numerics.diffusion_surface", t, 1.0, 2.0, "(or 0: off)")?,
             },
             slip: match (self.boundary, self.slip) {

@@ -8,9 +8,13 @@
 //! * Stroke: the piston amplitude `S/2 = H/(2 F)` with Biésel's transfer function `F = H/S`
 //!   (Biésel & Suquet 1951) must be less than half the flume length (an irregular sea: `Hs` at
 //!   `Tp`, as a representative stroke); beyond that the piston sweeps the flume.
-//! * Resolution: a wavelength under 25 dp is warned. At h/dp 12 with the default numerics the
-//!   bare-flume loss of a regular wave is ~0.3 %/m at L = 110 dp (T 2 s, h 0.4 m), and grows as
-//!   the kernel (support 5.7 dp) becomes a sizeable fraction of the wavelength.
+//! * Resolution: a wavelength under 25 dp is warned, with the loss per metre the artificial
+//!   viscosity alone causes ([`viscous_loss_per_m`]). With the default numerics the standing-wave
+//!   tank of `crate::sph::standing_wave` decays within 10 % of that rate from 25 to 70 dp a
+//!   wavelength (T 1.2 s in 0.5 m: 1.02 %/m against 1.07 at h/dp 6, λ = 24.5 dp; 0.54 against 0.57
+//!   at h/dp 12); the bare flume loses ~0.3 %/m at L = 110 dp (T 2 s, h 0.4 m). Below ~25 dp the
+//!   kernel (support 5.7 dp) becomes a sizeable fraction of the wavelength and the loss grows
+//!   beyond that rate (at h/dp 4, 16 dp, the tank's wave is no longer a clean mode).
 //! * Gauges: an elevation gauge or velocity probe inside the damping zone reads waves the zone is
 //!   removing; an SWL elevation gauge where the still water is shallower than two smoothing
 //!   lengths (2h = 2 coefh √2 dp) has no full kernel of fluid above the bed to scan from, and
@@ -34,6 +38,20 @@ pub fn breaking_height(period: f64, depth: f64) -> f64 {
     let k = wavenumber(2.0 * PI / period, depth);
     let miche = MICHE * (k * depth).tanh() * 2.0 * PI / k;
     miche.min(MCCOWAN * depth)
+}
+
+/// The percentage of its height a linear wave of `period` in `depth` loses per metre to the
+/// artificial viscosity's kinematic viscosity `ν = α h c0 / 8` (Monaghan 2005, Rep. Prog. Phys.
+/// 68, 1703, in 2D): Lamb's (1932, *Hydrodynamics*) viscous decay of a free-surface wave's
+/// amplitude in time, `γ = 2 ν k²`, carried at the group velocity `c_g`: `100 γ / c_g` [%/m].
+/// `h` the smoothing length, `c0` the numerical speed of sound.
+pub fn viscous_loss_per_m(alpha: f64, h: f64, c0: f64, period: f64, depth: f64) -> f64 {
+    let omega = 2.0 * PI / period;
+    let k = wavenumber(omega, depth);
+    let kh = k * depth;
+    let cg = 0.5 * omega / k * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
+    let nu = alpha * h * c0 / 8.0;
+    100.0 * 2.0 * nu * k * k / cg
 }
 
 /// Errors for what cannot run, warnings for what runs badly (module doc).
@@ -73,11 +91,17 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
     let wavelength = 2.0 * PI / k;
     let dp = case.particles.dp;
     if wavelength < MIN_WAVELENGTH_DP * dp {
+        let num = &case.numerics;
+        let h = num.coefh * std::f64::consts::SQRT_2 * dp;
+        let c0 = num.coefsound * (crate::G * depth).sqrt();
+        let loss = viscous_loss_per_m(num.viscosity, h, c0, period, depth);
         warnings.push(format!(
             "wavemaker period {period} s: wavelength {wavelength:.3} m is {:.1} dp, under \
-             {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): expect the wave to be damped \
-             strongly along the flume",
-            wavelength / dp
+             {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): expect the wave to lose more than \
+             {loss:.1} % of its height per metre (the artificial viscosity's decay at \
+             numerics.viscosity = {}; shorter waves lose more than that rate)",
+            wavelength / dp,
+            num.viscosity
         ));
     }
     if let Some(d) = &case.flume.damping {
@@ -134,6 +158,18 @@ mod tests {
         assert!((breaking_height(20.0, 0.5) - MCCOWAN * 0.5).abs() < 1e-12);
     }
 
+    /// In deep water (`ω² = g k`, `c_g = ω / 2k`) the viscous loss is `100 · 4 ν k³ / ω`; a
+    /// 1 s wave in 5 m of water with ν = 10⁻⁶ m²/s (α h c0 = 8·10⁻⁶).
+    #[test]
+    fn viscous_loss_is_lambs_decay_at_the_group_velocity() {
+        let (t, depth, nu) = (1.0, 5.0, 1e-6);
+        let omega = 2.0 * PI / t;
+        let k = omega * omega / crate::G;
+        let deep = 100.0 * 4.0 * nu * k.powi(3) / omega;
+        let got = viscous_loss_per_m(1.0, 8e-6, 1.0, t, depth);
+        assert!((got / deep - 1.0).abs() < 1e-4, "{got} vs {deep}");
+    }
+
     fn case(extra: &str, wave: &str) -> Result<Case, String> {
         let text = format!(
             "[flume]\nlength = 10.0\ndepth = 0.5\ndamping = {{ x_start = 7.0 }}\n[particles]\ndp = 0.025\n\
@@ -170,7 +206,8 @@ mod tests {
         .unwrap();
         let w = check(&c).unwrap();
         assert!(
-            w.iter().any(|w| w.contains("0.5 s") && w.contains("dp")),
+            w.iter()
+                .any(|w| w.contains("0.5 s") && w.contains("dp") && w.contains("per metre")),
             "{w:?}"
         );
         assert!(

@@ -101,6 +101,8 @@ pub fn dualsphysics_numerics() -> Numerics {
         boundary: Some(BoundaryModel::Dbc),
         slip: Some(Slip::NoSlip),
         shifting: Some(0.0),
+        // DualSPHysics applies its density diffusion to every fluid particle.
+        diffusion_surface: Some(0.0),
         ..NumericsFile::default()
     }
     .validate()

@@ -156,6 +156,7 @@ viscosity = 0.01
 diffusion = "fourtakas"
 delta = 0.1
 shifting = 0.0
+diffusion_surface = 0.0
 [wavemaker]
 kind = "irregular"
 order = 2

@@ -15,8 +15,8 @@
 //! spared a `powf`. As DualSPHysics' Fourtakas option ("DDT2"), the term acts between fluid
 //! particles only. [`antuono_pair`] is the alternative correction of Antuono et al. (2010).
 //!
-//! **Not in the free-surface band** (an option, `numerics.diffusion_surface`; default off). A
-//! particle whose divergence of position
+//! **Not in the free-surface band** (`numerics.diffusion_surface`, default [`DIVR_SURFACE`];
+//! 0 applies the term everywhere, as DualSPHysics does). A particle whose divergence of position
 //! `∇·r_a = −Σ_b V_b r_ab·∇_a W_ab` (Lee et al. 2008, J. Comput. Phys. 227, 8417–8436; 2 in a full
 //! 2D support, about 1 on the surface; summed over fluid and wall neighbours in the same pass as
 //! the term) is below [`DIVR_SURFACE`] (`numerics.diffusion_surface`) gets no diffusion. There the
@@ -29,16 +29,20 @@
 //! chosen on the measurements below, not a published scheme; the interior, where the term does
 //! its job of smoothing the pressure, keeps it.
 //!
-//! **Why not the default yet.** With 1.9 on every case, the quick tier's Løvås–Tørum run
-//! (h/dp 10, a 1:30 beach) stopped at t = 30.5 s on a particle in the swash near the shoreline
-//! (x = 25.8 m, z = 0.27 m, density 660 kg/m³ below the 700 limit): a thin sheet of water is all
-//! surface band, and without diffusion nothing keeps its densities from drifting as it
-//! stretches. The guard of [`surface_weight`] gives such a particle its diffusion back as soon
-//! as its density strays from ρ0 by more than the band's hydrostatic range allows (it leaves the
-//! standing-wave figures above unchanged to the digits shown: h/dp 8 and 12 give the same γ);
-//! with it the Løvås–Tørum quick run goes through its 45 s (g1 Hm0 0.1367 m against the lab's
-//! 0.1374 m; 0.1413 m with diffusion everywhere). The other quick runs have not been re-run with
-//! the guard; they must pass before the option becomes the default.
+//! **The guard for thin sheets.** Without it, the quick tier's Løvås–Tørum run (h/dp 10, a 1:30
+//! beach) stopped at t = 30.5 s on a particle in the swash near the shoreline (x = 25.8 m,
+//! z = 0.27 m, density 660 kg/m³ below the 700 limit): a thin sheet of water is all surface band,
+//! and without diffusion nothing keeps its densities from drifting as it stretches. The guard of
+//! [`surface_weight`] gives such a particle its diffusion back as soon as its density strays from
+//! ρ0 by more than the band's hydrostatic range allows (it leaves the standing-wave figures below
+//! unchanged to the digits shown); with it that run goes through its 45 s (g1 Hm0 0.1367 m
+//! against the lab's 0.1374 m; 0.1413 m with diffusion everywhere), and the whole quick tier
+//! passes (11 of 11 checks).
+//!
+//! **Cost.** The divergence of position is summed in the same pass (three products per pair) and
+//! the diffusion kept apart: on the validation benchmark case (`meadow bench --preset
+//! validation`, 7,884 particles, 1 thread) callgrind counts 1.107 × the instructions of the term
+//! everywhere (20,900 against 18,900 per particle-step, set-up included).
 //!
 //! **Measured** (`examples/standing_wave.rs`, [`crate::sph::standing_wave`]: a linear standing
 //! wave a 0.02 m, T 1.2 s, h 0.5 m (kh 1.54, λ = 49 dp at h/dp 12) in a closed tank one wavelength
@@ -54,7 +58,7 @@
 //! | none | | 0.76 | 0.33 |
 //! | none, α 0 | | 0.14 | |
 //! | Fourtakas δ 0.1, off below ∇·r 1.5 / 1.8 / 1.85 | | 1.89 / 1.00 / 0.96 | |
-//! | **Fourtakas δ 0.1, off below ∇·r 1.9** (recommended) | 0.74 | 0.54 | 0.43 |
+//! | **Fourtakas δ 0.1, off below ∇·r 1.9** (the default) | 0.74 | 0.54 | 0.43 |
 //! | Fourtakas δ 0.1, off below ∇·r 1.95 | | 0.67 | |
 //! | off below 1.8, α 0 | | 0.49 | |
 //!
@@ -66,9 +70,8 @@
 //! (H 0.06 m, 8–16 s, incident and reflected waves separated at 1–7 m): incident at the paddle
 //! −0.84 → −0.75 %, loss 0.45 → 0.29 %/m.
 
-/// The recommended free-surface threshold of the term: particles with a smaller divergence of
-/// position get no diffusion (see the module doc for how it was chosen and why it is not yet
-/// the default).
+/// The default free-surface threshold of the term: particles with a smaller divergence of
+/// position get no diffusion (see the module doc for how it was chosen).
 pub const DIVR_SURFACE: f64 = 1.9;
 
 /// The weight of a particle's density diffusion with the free-surface option: 1 in the
