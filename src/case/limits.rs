@@ -10,7 +10,7 @@
 //!   `Tp`, as a representative stroke); beyond that the piston sweeps the flume.
 //! * Resolution: a wavelength under 25 dp is warned, with the loss per metre the artificial
 //!   viscosity alone causes ([`viscous_loss_per_m`]). With the default numerics the standing-wave
-//!   tank of `crate::sph::standing_wave` decays within 10 % of that rate from 25 to 70 dp a
+//!   tank of `crate::sph::standing_wave` decays within 10 % of that rate from 25 to 65 dp a
 //!   wavelength (T 1.2 s in 0.5 m: 1.02 %/m against 1.07 at h/dp 6, λ = 24.5 dp; 0.54 against 0.57
 //!   at h/dp 12); the bare flume loses ~0.3 %/m at L = 110 dp (T 2 s, h 0.4 m). Below ~25 dp the
 //!   kernel (support 5.7 dp) becomes a sizeable fraction of the wavelength and the loss grows
@@ -22,7 +22,7 @@
 //!   0.3 m in 0.24 m of water).
 use super::Case;
 use super::CaseError;
-use crate::theory::dispersion::{biesel, wavenumber};
+use crate::theory::dispersion::{biesel, wavenumber, Dispersion};
 use std::f64::consts::PI;
 
 /// Miche's steepness coefficient `H/L ≤ 0.142 tanh kh`.
@@ -46,12 +46,9 @@ pub fn breaking_height(period: f64, depth: f64) -> f64 {
 /// amplitude in time, `γ = 2 ν k²`, carried at the group velocity `c_g`: `100 γ / c_g` [%/m].
 /// `h` the smoothing length, `c0` the numerical speed of sound.
 pub fn viscous_loss_per_m(alpha: f64, h: f64, c0: f64, period: f64, depth: f64) -> f64 {
-    let omega = 2.0 * PI / period;
-    let k = wavenumber(omega, depth);
-    let kh = k * depth;
-    let cg = 0.5 * omega / k * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
-    let nu = alpha * h * c0 / 8.0;
-    100.0 * 2.0 * nu * k * k / cg
+    let d = Dispersion::from_period(period, depth);
+    let nu = crate::sph::terms::viscosity::equivalent_nu(alpha, h, c0);
+    100.0 * 2.0 * nu * d.k * d.k / d.group_velocity
 }
 
 /// Errors for what cannot run, warnings for what runs badly (module doc).

@@ -136,13 +136,12 @@ impl StandingWave {
         }
         let (gamma, peaks) = decay(&modes, dt_s, 1.0);
         let (gamma_ke, _) = decay(&energies, dt_s, 0.5);
-        let kh = k * depth;
-        let nu = num.viscosity * sim.par.h * sim.par.eos.c0 / 8.0;
+        let nu = super::terms::viscosity::equivalent_nu(num.viscosity, sim.par.h, sim.par.eos.c0);
         Ok(StandingDecay {
             length,
             k,
             period: t_mode,
-            cg: 0.5 * omega / k * (1.0 + 2.0 * kh / (2.0 * kh).sinh()),
+            cg: crate::theory::dispersion::Dispersion::from_omega(omega, depth).group_velocity,
             gamma,
             gamma_ke,
             gamma_viscous: 2.0 * nu * k * k,

@@ -14,3 +14,9 @@
 pub fn pair(cv: f64, dot: f64, inv: f64, rho_a: f64, rho_b: f64) -> f64 {
     cv * dot.min(0.0) * inv / (rho_a + rho_b)
 }
+
+/// The kinematic viscosity the term acts as in 2D, `ν = α h c0 / (2(d + 2)) = α h c0 / 8`
+/// (Monaghan 2005, Rep. Prog. Phys. 68, 1703) [m²/s].
+pub fn equivalent_nu(alpha: f64, h: f64, c0: f64) -> f64 {
+    alpha * h * c0 / 8.0
+}
