@@ -578,6 +578,119 @@ source = "every row is off by a factor 2 from twice the target"
     assert!(!r.passed());
 }
 
+/// `run_all` schedules runs, not cases: with two slots the two rows' calibration runs go side by
+/// side, a run that uses a calibration starts only after the run it is measured on has ended
+/// (a shared one: the calibration row's run), and the checks are those of one run at a time.
+#[test]
+fn runs_are_scheduled_across_slots_after_their_calibrations() {
+    use std::sync::Mutex;
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(tmp.path().join("data")).unwrap();
+    std::fs::write(
+        tmp.path().join("data/t.csv"),
+        "# test table\nid,target,scale\nA,0.05,2\nB,0.08,3\n",
+    )
+    .unwrap();
+    let dir = tmp.path().join("series");
+    let case = CASE
+        .replace(
+            "kind = \"regular\"",
+            "kind = \"irregular\"\nhs = 0.1\ntp = 2.0",
+        )
+        .replace("height = 0.1\nperiod = 2.0\n", "");
+    write_case(
+        &dir,
+        &case,
+        r#"
+[series]
+table = "data/t.csv"
+key = "id"
+[[runs]]
+name = "cal"
+[runs.set]
+"wavemaker.hs" = "{target}*1.5"
+[[calibrations]]
+name = "hs_cal"
+run = "cal"
+quantity = { kind = "hrms", run = "cal", mean_over = ["a", "b"] }
+target = { column = "target" }
+initial = "{target}*1.5"
+[[calibrations]]
+name = "shared"
+run = "cal"
+row = "B"
+quantity = { kind = "hrms", run = "cal", at = "a" }
+target = { expr = "{target}*{scale}" }
+initial = 1.0
+[[runs]]
+name = "main"
+[runs.set]
+"wavemaker.hs" = "{hs_cal}"
+"wavemaker.gamma" = "{shared}"
+[[checks]]
+quantity = { kind = "hrms", run = "main", at = "c" }
+reference = { column = "target" }
+tolerance = { quick = { rel = 1e-9 } }
+source = "table"
+"#,
+    );
+    let events: Mutex<Vec<(String, bool, Instant)>> = Mutex::new(Vec::new());
+    let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: usize| {
+        events
+            .lock()
+            .unwrap()
+            .push((name.to_string(), true, Instant::now()));
+        std::thread::sleep(Duration::from_millis(300));
+        write_gauges(toml, out, &|case, _, t| {
+            let hs = number(case, "wavemaker", "hs");
+            0.4 * hs * (2.0 * PI * 0.5 * t).cos()
+        });
+        events
+            .lock()
+            .unwrap()
+            .push((name.to_string(), false, Instant::now()));
+        Ok::<(), RunFailure>(())
+    };
+    let cfg = validate::load(&dir, tmp.path()).unwrap();
+    let o = opts(tmp.path(), Tier::Quick, &runner);
+    let one = validate::run_case(&cfg, &o).unwrap();
+    events.lock().unwrap().clear();
+    let two = validate::run_all(std::slice::from_ref(&cfg), &o, 2)
+        .pop()
+        .unwrap()
+        .unwrap();
+    assert!(two.passed(), "{:?}", two.checks);
+    let key = |r: &validate::CaseReport| -> Vec<(String, Option<f64>, Option<f64>, bool)> {
+        r.checks
+            .iter()
+            .map(|c| (c.quantity.clone(), c.value, c.reference, c.pass))
+            .collect()
+    };
+    assert_eq!(key(&one), key(&two));
+    let ev = events.lock().unwrap().clone();
+    let at = |name: &str, start: bool| {
+        ev.iter()
+            .find(|(n, s, _)| n == name && *s == start)
+            .unwrap_or_else(|| panic!("{name} {start}: {ev:?}"))
+            .2
+    };
+    // both calibration runs were in flight together
+    assert!(at("cal_A", true) < at("cal_B", false), "{ev:?}");
+    assert!(at("cal_B", true) < at("cal_A", false), "{ev:?}");
+    // and never more than two runs
+    let mut live = 0i32;
+    for (_, start, _) in &ev {
+        live += if *start { 1 } else { -1 };
+        assert!(live <= 2, "{ev:?}");
+    }
+    // the main runs wait for their own row's calibration and the shared one (row B)
+    for main in ["main_A", "main_B"] {
+        assert!(at(main, true) >= at("cal_B", false), "{ev:?}");
+    }
+    assert!(at("main_A", true) >= at("cal_A", false), "{ev:?}");
+}
+
 /// Bad overrides and unknown variables are errors that name the override / variable.
 #[test]
 fn assembly_errors_name_the_path_and_variable() {
@@ -740,8 +853,8 @@ fn assembled_cases(cfg: &validate::CaseConfig) -> Vec<(Tier, String, toml::Value
 /// The quick tier of every case, through the solver: fails when any check fails (or a run
 /// fails), and when any check's value or reference moved from `validation/baseline_quick.json`
 /// by more than `baseline::REL_BOUND` (the quick tier's tolerances are wide; its runs are
-/// bitwise reproducible, so the baseline catches what they let through). Cases run side by side,
-/// one per core, each solver run on one thread (runs are bitwise reproducible on any thread
+/// bitwise reproducible, so the baseline catches what they let through). Runs of all cases go
+/// side by side, one per core, each on one thread (runs are bitwise reproducible on any thread
 /// count, so this changes no number, only the wall time).
 #[test]
 fn quick_tier_of_every_case_passes() {

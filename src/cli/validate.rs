@@ -20,7 +20,8 @@ pub struct Args {
     /// plus the row a shared calibration is measured on.
     #[arg(long = "case", num_args = 1..)]
     pub cases: Vec<String>,
-    /// Cases run at once; each solver run gets max(1, cores / jobs) threads.
+    /// Solver runs at once (runs of any case; a run waits only for the calibrations it uses);
+    /// each gets max(1, cores / jobs) threads.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
     /// The folder holding the case folders.

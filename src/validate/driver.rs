@@ -3,15 +3,73 @@
 //! `--reuse` or run it into `reports/<case>/<run>/` (the assembled `case.toml` is written there),
 //! read it back as a [`RunResult`], evaluate the calibrations measured on it; then evaluate every
 //! check instance of the plan and draw the figures.
+//!
+//! Runs are scheduled, not cases: a run starts as soon as every calibration its overrides use
+//! (a `{name}` placeholder in the tier's or the run's `set`) has been measured, and takes one of
+//! the invocation's solver [`Slots`] (`--jobs`), which are shared by all cases. Slots are handed
+//! out lowest (case, run) first, so the order in which runs start does not depend on timing more
+//! than it must; the results do not depend on it at all (every run is bitwise reproducible on any
+//! thread count, and failures are reported in plan order).
 
 use super::assemble::{self, Vars};
 use super::config::{CalibrationDef, CaseConfig, RunDef};
 use super::evaluate::{run_name, Ctx};
 use super::plan::Plan;
 use super::record::RunResult;
-use super::{figures, reuse, CaseReport, CheckResult, Options};
-use std::collections::BTreeMap;
-use std::path::PathBuf;
+use super::{figures, reuse, CaseReport, CheckResult, Options, RunFailure};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::sync::{Condvar, Mutex};
+
+/// Solver slots shared by the cases of one invocation: at most `n` runs at once, handed to the
+/// lowest waiting key (case index, run index in its plan) first.
+pub struct Slots {
+    state: Mutex<SlotState>,
+    freed: Condvar,
+}
+
+struct SlotState {
+    free: usize,
+    waiting: BTreeSet<(usize, usize)>,
+}
+
+/// One taken slot; dropping it frees the slot.
+pub struct Slot<'a>(&'a Slots);
+
+impl Slots {
+    /// `n` slots (at least one).
+    pub fn new(n: usize) -> Slots {
+        Slots {
+            state: Mutex::new(SlotState {
+                free: n.max(1),
+                waiting: BTreeSet::new(),
+            }),
+            freed: Condvar::new(),
+        }
+    }
+
+    /// Wait for a slot; among waiting keys the lowest is served first.
+    pub fn acquire(&self, key: (usize, usize)) -> Slot<'_> {
+        let mut st = self.state.lock().expect("slot lock");
+        st.waiting.insert(key);
+        while !(st.free > 0 && st.waiting.first() == Some(&key)) {
+            st = self.freed.wait(st).expect("slot lock");
+        }
+        st.waiting.remove(&key);
+        st.free -= 1;
+        drop(st);
+        // The next-lowest key may now be first and a slot may still be free.
+        self.freed.notify_all();
+        Slot(self)
+    }
+}
+
+impl Drop for Slot<'_> {
+    fn drop(&mut self) {
+        self.0.state.lock().expect("slot lock").free += 1;
+        self.0.freed.notify_all();
+    }
+}
 
 /// The state of one case's runs while they are made.
 struct Execution<'a> {
@@ -23,13 +81,48 @@ struct Execution<'a> {
     results: BTreeMap<String, RunResult>,
     /// Values of shared calibrations (measured on one row, used by all).
     shared: Vars,
-    /// Why runs or calibrations failed.
-    failures: Vec<String>,
+    /// Why runs or calibrations failed, keyed by the job (plan order) they belong to.
+    failures: Vec<(usize, String)>,
     run_seconds: BTreeMap<String, f64>,
 }
 
-/// Run every planned run of `cfg` and evaluate its checks.
+/// One run of one row, in plan order.
+struct Job<'a> {
+    row_index: usize,
+    row: Option<String>,
+    run: &'a RunDef,
+    /// The jobs that measure a calibration this run's overrides use.
+    after: Vec<usize>,
+}
+
+/// What the case thread does with a job before any solver runs.
+enum Prepared {
+    /// Nothing to run: reused and read back, or failed (recorded).
+    Settled,
+    /// The solver must make it.
+    Run {
+        text: String,
+        name: String,
+        dir: PathBuf,
+    },
+}
+
+/// A solver run that ended: its job, wall seconds and the runner's outcome.
+type Finished = (usize, f64, Result<(), RunFailure>);
+
+/// Run every planned run of `cfg` and evaluate its checks (one solver run at a time).
 pub fn run_case(cfg: &CaseConfig, opts: &Options) -> anyhow::Result<CaseReport> {
+    run_case_in(cfg, opts, &Slots::new(1), 0)
+}
+
+/// [`run_case`] with the solver slots of a whole invocation; `case_index` orders this case's
+/// runs among the others' for the slots.
+pub fn run_case_in(
+    cfg: &CaseConfig,
+    opts: &Options,
+    slots: &Slots,
+    case_index: usize,
+) -> anyhow::Result<CaseReport> {
     let tier = opts.tier;
     if !cfg.has_checks(tier) {
         // Nothing this case measures is resolved in this tier (its README says why).
@@ -57,33 +150,157 @@ pub fn run_case(cfg: &CaseConfig, opts: &Options) -> anyhow::Result<CaseReport> 
         run_seconds: BTreeMap::new(),
     };
     std::fs::create_dir_all(&ex.out_root)?;
-    let mut rows_done = Vec::new();
-    for row in &plan.rows {
-        let mut vars = cfg.lookups.clone();
-        if let (Some(s), Some(k)) = (&cfg.series, row) {
-            vars.extend(s.vars(k));
-        }
-        vars.extend(ex.shared.clone());
-        for run in plan.runs_for(cfg, row.as_deref()) {
-            if ex.execute(run, row.as_deref(), &vars)? {
-                ex.calibrate(run, row.as_deref(), &mut vars)?;
+    let jobs = jobs(cfg, &plan);
+    let mut row_vars: Vec<Vars> = plan
+        .rows
+        .iter()
+        .map(|row| {
+            let mut vars = cfg.lookups.clone();
+            if let (Some(s), Some(k)) = (&cfg.series, row) {
+                vars.extend(s.vars(k));
+            }
+            vars
+        })
+        .collect();
+    #[derive(Clone, Copy, PartialEq)]
+    enum State {
+        Waiting,
+        Running,
+        Done,
+    }
+    let mut state = vec![State::Waiting; jobs.len()];
+    std::thread::scope(|s| -> anyhow::Result<()> {
+        let (tx, rx) = std::sync::mpsc::channel::<Finished>();
+        let mut pending: BTreeMap<usize, (String, PathBuf, String)> = BTreeMap::new();
+        loop {
+            // Start, in plan order, every job whose calibrations are measured. If none can start
+            // and none runs, the rest wait on something that will not come (a calibration on a
+            // run that is not made, or on itself): start the first, whose assembly then fails
+            // naming the missing variable.
+            let mut progressed = false;
+            for j in 0..jobs.len() {
+                let ready = jobs[j].after.iter().all(|&k| state[k] == State::Done);
+                let stuck = !progressed && pending.is_empty();
+                let forced = stuck
+                    && j == state
+                        .iter()
+                        .position(|x| *x == State::Waiting)
+                        .unwrap_or(usize::MAX);
+                if state[j] != State::Waiting || !(ready || forced) {
+                    continue;
+                }
+                progressed = true;
+                let job = &jobs[j];
+                let mut vars = row_vars[job.row_index].clone();
+                vars.extend(ex.shared.clone());
+                match ex.prepare(j, job, &vars)? {
+                    Prepared::Settled => {
+                        ex.calibrate(j, job, &mut row_vars[job.row_index])?;
+                        state[j] = State::Done;
+                    }
+                    Prepared::Run { text, name, dir } => {
+                        state[j] = State::Running;
+                        let (tx, opts, case_dir) = (tx.clone(), ex.opts, &cfg.dir);
+                        let (t, n, d) = (text.clone(), name.clone(), dir.clone());
+                        let label = format!("{}/{name}", cfg.name);
+                        s.spawn(move || {
+                            let _slot = slots.acquire((case_index, j));
+                            eprintln!("{label}: running ({} thread(s))", opts.threads);
+                            let t0 = std::time::Instant::now();
+                            let r = (opts.runner)(&t, &n, case_dir, &d, opts.threads);
+                            let secs = t0.elapsed().as_secs_f64();
+                            eprintln!("{label}: ended after {secs:.0} s");
+                            let _ = tx.send((j, secs, r));
+                        });
+                        pending.insert(j, (text, dir, name));
+                    }
+                }
+            }
+            if progressed {
+                continue;
+            }
+            if pending.is_empty() {
+                break;
+            }
+            let (j, secs, outcome) = rx.recv().expect("a running job reports");
+            let (text, dir, name) = pending.remove(&j).expect("the job was running");
+            state[j] = State::Done;
+            let job = &jobs[j];
+            match outcome {
+                Ok(()) => {
+                    ex.run_seconds.insert(name.clone(), secs);
+                    if ex.load(j, &name, &dir, &text) {
+                        ex.calibrate(j, job, &mut row_vars[job.row_index])?;
+                    }
+                }
+                Err(f) => ex.failures.push((j, format!("{name}: {}", f.0))),
             }
         }
-        rows_done.push((row.clone(), vars));
-    }
+        Ok(())
+    })?;
+    let rows_done: Vec<(Option<String>, Vars)> = plan
+        .rows
+        .iter()
+        .zip(row_vars)
+        .map(|(row, mut vars)| {
+            vars.extend(ex.shared.clone());
+            (row.clone(), vars)
+        })
+        .collect();
     Ok(ex.finish(&rows_done))
 }
 
+/// The jobs of the plan (rows in plan order, runs in the configuration's), each with the jobs
+/// measuring the calibrations its overrides use: a per-row calibration on the same row's run, a
+/// shared one on its row's run.
+fn jobs<'a>(cfg: &'a CaseConfig, plan: &Plan) -> Vec<Job<'a>> {
+    let mut out: Vec<Job> = Vec::new();
+    for (row_index, row) in plan.rows.iter().enumerate() {
+        for run in plan.runs_for(cfg, row.as_deref()) {
+            out.push(Job {
+                row_index,
+                row: row.clone(),
+                run,
+                after: Vec::new(),
+            });
+        }
+    }
+    let tier_set = &cfg.tier(plan.tier).set;
+    for j in 0..out.len() {
+        let used: BTreeSet<String> = tier_set
+            .values()
+            .chain(out[j].run.set.values())
+            .flat_map(assemble::expressions)
+            .filter_map(|e| assemble::expr_vars(e).ok())
+            .flatten()
+            .collect();
+        let mut after = Vec::new();
+        for cal in cfg.calibrations.iter().filter(|c| used.contains(&c.name)) {
+            for (k, other) in out.iter().enumerate() {
+                let same_row = match &cal.row {
+                    Some(r) => other.row.as_ref() == Some(r),
+                    None => other.row_index == out[j].row_index,
+                };
+                if k != j && same_row && other.run.name == cal.run {
+                    after.push(k);
+                }
+            }
+        }
+        out[j].after = after;
+    }
+    out
+}
+
 impl Execution<'_> {
-    /// Assemble, reuse or run, and read back one run; false (and a failure recorded) if it did
-    /// not produce results.
-    fn execute(&mut self, run: &RunDef, row: Option<&str>, vars: &Vars) -> anyhow::Result<bool> {
-        let rn = run_name(&run.name, row);
-        let text = match self.assemble(run, vars) {
+    /// Assemble one job and take it from `--reuse` if it can be; `Settled` when nothing is left
+    /// to run (reused and read back, or failed and recorded).
+    fn prepare(&mut self, j: usize, job: &Job, vars: &Vars) -> anyhow::Result<Prepared> {
+        let rn = run_name(&job.run.name, job.row.as_deref());
+        let text = match self.assemble(job.run, vars) {
             Ok(t) => t,
             Err(e) => {
-                self.failures.push(format!("{rn}: not run: {e}"));
-                return Ok(false);
+                self.failures.push((j, format!("{rn}: not run: {e}")));
+                return Ok(Prepared::Settled);
             }
         };
         let run_dir = self.out_root.join(&rn);
@@ -102,25 +319,27 @@ impl Execution<'_> {
                 self.cfg.name,
                 from.display()
             );
-        } else {
-            std::fs::write(run_dir.join("case.toml"), &text)?;
-            let t0 = std::time::Instant::now();
-            let threads = self.opts.threads;
-            if let Err(f) = (self.opts.runner)(&text, &rn, &self.cfg.dir, &run_dir, threads) {
-                self.failures.push(format!("{rn}: {}", f.0));
-                return Ok(false);
-            }
-            self.run_seconds
-                .insert(rn.clone(), t0.elapsed().as_secs_f64());
+            self.load(j, &rn, &run_dir, &text);
+            return Ok(Prepared::Settled);
         }
-        match RunResult::load(&run_dir, &text, &self.cfg.dir) {
+        std::fs::write(run_dir.join("case.toml"), &text)?;
+        Ok(Prepared::Run {
+            text,
+            name: rn,
+            dir: run_dir,
+        })
+    }
+
+    /// Read back a finished run; false (and a failure recorded) if it has no results.
+    fn load(&mut self, j: usize, rn: &str, run_dir: &Path, text: &str) -> bool {
+        match RunResult::load(run_dir, text, &self.cfg.dir) {
             Ok(r) => {
-                self.results.insert(rn, r);
-                Ok(true)
+                self.results.insert(rn.to_string(), r);
+                true
             }
             Err(m) => {
-                self.failures.push(format!("{rn}: {m}"));
-                Ok(false)
+                self.failures.push((j, format!("{rn}: {m}")));
+                false
             }
         }
     }
@@ -140,15 +359,16 @@ impl Execution<'_> {
         Ok(toml::to_string(&case)?)
     }
 
-    /// Evaluate the calibrations measured on `run` (row `row`) and add their values to `vars`
-    /// (and, for a shared one, to every later row's).
-    fn calibrate(
-        &mut self,
-        run: &RunDef,
-        row: Option<&str>,
-        vars: &mut Vars,
-    ) -> anyhow::Result<()> {
+    /// Evaluate the calibrations measured on job `j`'s run and add their values to its row's
+    /// `vars` (and, for a shared one, to the values every row gets).
+    fn calibrate(&mut self, j: usize, job: &Job, vars: &mut Vars) -> anyhow::Result<()> {
         let cfg = self.cfg;
+        let (run, row) = (job.run, job.row.as_deref());
+        let rn = run_name(&run.name, row);
+        if !self.results.contains_key(&rn) {
+            // The run failed: its calibrations are not measured (the failure is recorded).
+            return Ok(());
+        }
         for cal in cfg.calibrations.iter().filter(|c| c.run == run.name) {
             if cal.row.is_some() && cal.row.as_deref() != row {
                 continue;
@@ -158,7 +378,7 @@ impl Execution<'_> {
                 Err(e) => {
                     let at = row.map(|r| format!(" [{r}]")).unwrap_or_default();
                     self.failures
-                        .push(format!("calibration `{}`{at}: {e}", cal.name));
+                        .push((j, format!("calibration `{}`{at}: {e}", cal.name)));
                     continue;
                 }
             };
@@ -226,7 +446,10 @@ impl Execution<'_> {
             .iter()
             .map(|i| super::check::evaluate(&ctx, cfg, self.plan.tier, i, rows))
             .collect();
-        checks.extend(self.failures.iter().map(|f| CheckResult::failed_run(f)));
+        // Plan order, whatever order the runs ended in.
+        let mut failures = self.failures.clone();
+        failures.sort_by_key(|(j, _)| *j);
+        checks.extend(failures.iter().map(|(_, f)| CheckResult::failed_run(f)));
         if let Err(e) = figures::case_figures(&ctx, cfg, &instances, rows, &self.out_root) {
             eprintln!("validate {}: figures: {e}", cfg.name);
         }

@@ -23,11 +23,11 @@
 //! A check of the plan is always in the report: if its run failed or its value cannot be
 //! computed it is a failed check with the reason.
 //!
-//! Threads: `--jobs J` runs J cases at once, each solver run on its own rayon pool of
-//! `max(1, T / J)` threads (T = available cores), so the machine is never oversubscribed; the runs
-//! of one case are sequential (calibrations need their predecessors). Results do not depend on J
-//! because every run is bitwise reproducible for any thread count and the reports are written in
-//! discovery order.
+//! Threads: `--jobs J` makes J solver runs at once — runs, not cases: the runs of every case
+//! share J slots, and a run waits only for the calibrations its overrides use
+//! ([`driver::Slots`]) — each on its own rayon pool of `max(1, T / J)` threads (T = available
+//! cores), so the machine is never oversubscribed. Results do not depend on J because every run
+//! is bitwise reproducible for any thread count and the reports are written in discovery order.
 
 pub mod assemble;
 pub mod baseline;
@@ -187,35 +187,26 @@ pub fn run_case_dir(dir: &Path, opts: &Options) -> anyhow::Result<CaseReport> {
     run_case(&cfg, opts)
 }
 
-/// Run cases with `jobs` at a time; the reports come back in the cases' order.
+/// Run cases with `jobs` solver runs at a time (runs of any case, [`driver::Slots`]); the
+/// reports come back in the cases' order.
 pub fn run_all(
     cases: &[CaseConfig],
     opts: &Options,
     jobs: usize,
 ) -> Vec<anyhow::Result<CaseReport>> {
-    let jobs = jobs.max(1).min(cases.len().max(1));
-    let next = std::sync::Mutex::new(0usize);
-    let slots: Vec<std::sync::Mutex<Option<anyhow::Result<CaseReport>>>> =
-        cases.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let slots = driver::Slots::new(jobs);
     std::thread::scope(|s| {
-        for _ in 0..jobs {
-            s.spawn(|| loop {
-                let i = {
-                    let mut n = next.lock().expect("queue lock");
-                    let i = *n;
-                    *n += 1;
-                    i
-                };
-                if i >= cases.len() {
-                    break;
-                }
-                let r = run_case(&cases[i], opts);
-                *slots[i].lock().expect("slot lock") = Some(r);
-            });
-        }
-    });
-    slots
-        .into_iter()
-        .map(|m| m.into_inner().expect("slot lock").expect("every case ran"))
-        .collect()
+        let handles: Vec<_> = cases
+            .iter()
+            .enumerate()
+            .map(|(i, cfg)| {
+                let slots = &slots;
+                s.spawn(move || driver::run_case_in(cfg, opts, slots, i))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a case thread panicked"))
+            .collect()
+    })
 }
