@@ -463,6 +463,8 @@ fn report(value: f64) -> validate::CaseReport {
             pass: true,
             source: "test".into(),
             note: None,
+            axis: "Hm0 [m]",
+            allowed: (Some(0.09), Some(0.11)),
         }],
         not_selected: Vec::new(),
         run_seconds: Default::default(),

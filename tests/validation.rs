@@ -223,6 +223,89 @@ source = "(0.005 - 0.003)/0.004"
     assert!((spread - 0.001 / 0.0045).abs() < 1e-9, "{spread}");
 }
 
+/// The heights figure of a case whose checks read the first harmonic draws the first harmonic
+/// (not the zero-crossing Hrms, which a strong second harmonic makes differ from it by ~10 %):
+/// every drawn point at a checked gauge equals the check's value, every cross its reference, and
+/// every bar the interval its tolerance allows; the file is written.
+#[test]
+fn heights_figure_draws_what_the_checks_judged() {
+    use meadow::validate::figures::{self, Measure};
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("h1");
+    write_case(
+        &dir,
+        CASE,
+        r#"
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "harmonic1", run = "r", at = "a" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 0.05 } }
+source = "closed form"
+[[checks]]
+quantity = { kind = "harmonic1", run = "r", at = "c" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 0.05 } }
+source = "closed form"
+"#,
+    );
+    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
+        write_gauges(toml, out, &|_, x, t| {
+            let a1 = if x > 5.0 { 0.048 } else { 0.05 };
+            a1 * (PI * t).cos() + 0.02 * (2.0 * PI * t).cos()
+        });
+        Ok(())
+    };
+    let o = opts(tmp.path(), Tier::Quick, &runner);
+    let r = validate::run_case_dir(&dir, &o).unwrap();
+    assert!(r.passed(), "{:?}", r.checks);
+    assert!(tmp
+        .path()
+        .join("reports/h1/heights_along_flume.png")
+        .is_file());
+    let cfg = validate::load(&dir, tmp.path()).unwrap();
+    let run = validate::record::RunResult::load_dir(&tmp.path().join("reports/h1/r")).unwrap();
+    let runs = std::collections::BTreeMap::from([("r".to_string(), run)]);
+    let planned = std::collections::BTreeSet::from(["r".to_string()]);
+    let ctx = validate::evaluate::Ctx {
+        runs: &runs,
+        planned: &planned,
+        analysis: &cfg.tier(Tier::Quick).analysis,
+    };
+    let refs: Vec<figures::HeightReference> = ["a", "c"]
+        .iter()
+        .zip(&r.checks)
+        .map(|(g, c)| figures::HeightReference {
+            run: "r".into(),
+            measure: Measure::H1,
+            x: if *g == "a" { 2.0 } else { 6.0 },
+            value: c.reference.unwrap(),
+            allowed: c.allowed,
+        })
+        .collect();
+    let groups = [(String::new(), vec!["r".to_string()])];
+    let h = figures::heights_panels(&ctx, Measure::H1, &groups, &Default::default(), &refs);
+    let drawn = &h.panels[0].runs[0];
+    let at = |x: f64| drawn.curve.y[drawn.curve.x.iter().position(|&v| v == x).unwrap()];
+    assert_eq!(at(2.0), r.checks[0].value.unwrap());
+    assert_eq!(at(6.0), r.checks[1].value.unwrap());
+    assert!((at(6.0) - 0.096).abs() < 1e-6, "{}", at(6.0));
+    // the zero-crossing height of the same record differs: the figure would show another number
+    let hr = figures::heights_panels(&ctx, Measure::Hrms, &groups, &Default::default(), &[]);
+    let hrms = hr.panels[0].runs[0].curve.y[0];
+    assert!((hrms - at(2.0)).abs() > 0.005, "{hrms} vs {}", at(2.0));
+    assert_eq!(drawn.references.len(), 2);
+    for ((x, v, allowed), c) in drawn.references.iter().zip(&r.checks) {
+        assert_eq!(Some(*v), c.reference, "{x}");
+        let (lo, hi) = (allowed.0.unwrap(), allowed.1.unwrap());
+        assert!(
+            (lo - 0.095).abs() < 1e-12 && (hi - 0.105).abs() < 1e-12,
+            "{allowed:?}"
+        );
+    }
+}
+
 /// Stokes' second-order bound harmonic `a₂ = (k a₁²/4) cosh kh (2 + cosh 2kh)/sinh³ kh` (Dean &
 /// Dalrymple 1991), k by Newton on ω² = gk tanh kh — written out here, not the crate's.
 fn stokes_a2(a1: f64, period: f64, h: f64) -> f64 {

@@ -1,5 +1,6 @@
 //! `meadow report RUN_DIR`: redraw a finished run's figures (time series, spectra, heights along
-//! the flume) from its saved `case.toml` and `gauges.csv`, without re-running it. RUN_DIR may be
+//! the flume: first-harmonic H1 when every run is a regular wave, zero-crossing Hrms otherwise)
+//! from its saved `case.toml` and `gauges.csv`, without re-running it. RUN_DIR may be
 //! one run folder or a case report folder holding several. The window and Welch segments are
 //! those given here (a validation case's own are used by `meadow validate --replay`).
 use crate::validate::config::Analysis;
@@ -77,7 +78,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     for (name, r) in &runs {
         figures::run_figures(&ctx, name, r).map_err(fig)?;
     }
-    figures::heights_along_flume(&ctx, &d.join("heights_along_flume.png"), &[]).map_err(fig)?;
+    // Regular waves by their first harmonic, anything else by the zero-crossing Hrms.
+    let regular = runs
+        .values()
+        .all(|r| crate::validate::evaluate::regular_period(r, "").is_ok());
+    let measure = if regular {
+        figures::Measure::H1
+    } else {
+        figures::Measure::Hrms
+    };
+    let all = [(String::new(), runs.keys().cloned().collect::<Vec<_>>())];
+    let file = d.join("heights_along_flume.png");
+    figures::heights_along_flume(&ctx, &file, measure, &all, &BTreeMap::new(), &[]).map_err(fig)?;
     println!("redrew figures of {} run(s) in {}", runs.len(), d.display());
     Ok(ExitCode::SUCCESS)
 }

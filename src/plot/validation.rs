@@ -10,13 +10,19 @@ use std::path::Path;
 
 type DynErr = Box<dyn std::error::Error>;
 
-const COLOURS: [RGBColor; 6] = [
+/// Ten distinguishable colours (matplotlib's "tab10", Vega's category10): a figure's series
+/// repeat a colour only beyond ten in one panel.
+const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
 ];
 
 fn colour(i: usize) -> RGBColor {
@@ -157,19 +163,39 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
     Ok(())
 }
 
-/// Wave height along the flume: one line per run, reference points as crosses in the run's
-/// colour, canopy spans shaded.
+/// An interval `(lower, upper)`, `None` where unbounded.
+pub type Interval = (Option<f64>, Option<f64>);
+
+/// One run on a heights panel.
+pub struct HeightsRun {
+    /// Its colour index (the same run definition keeps its colour from panel to panel).
+    pub colour: usize,
+    /// x along the flume, y the height; the label is the run's name.
+    pub curve: Curve,
+    /// The checks' references at gauges: `(x, H, allowed interval)`.
+    pub references: Vec<(f64, f64, Interval)>,
+}
+
+/// One panel of a heights figure (a series row, or the whole case).
+pub struct HeightsPanel {
+    /// Panel title (empty: none).
+    pub title: String,
+    /// Its runs.
+    pub runs: Vec<HeightsRun>,
+    /// Canopy spans `(x_start, x_end)`.
+    pub spans: Vec<(f64, f64)>,
+}
+
+/// Wave height along the flume, small multiples with shared axes: per panel one line per run,
+/// the checks' references as crosses in the run's colour with their tolerance as a bar, the
+/// canopy spans shaded.
 pub struct HeightsFigure<'a> {
     /// Caption.
     pub title: &'a str,
     /// Axis label of the height.
     pub y_desc: &'a str,
-    /// One curve per run (x along the flume, y the height).
-    pub runs: &'a [Curve],
-    /// Reference points `(run label, x, H)`.
-    pub references: &'a [(String, f64, f64)],
-    /// Canopy spans `(x_start, x_end)`.
-    pub spans: &'a [(f64, f64)],
+    /// The panels.
+    pub panels: &'a [HeightsPanel],
     /// Length of the flume [m].
     pub x_max: f64,
 }
@@ -177,53 +203,86 @@ pub struct HeightsFigure<'a> {
 /// Draw a [`HeightsFigure`].
 pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr> {
     crate::plot::init_fonts();
+    if f.panels.is_empty() {
+        return Ok(());
+    }
     let hmax = f
-        .runs
+        .panels
         .iter()
-        .flat_map(|c| c.y.iter().copied())
-        .chain(f.references.iter().map(|r| r.2))
+        .flat_map(|p| p.runs.iter())
+        .flat_map(|r| {
+            r.curve.y.iter().copied().chain(
+                r.references
+                    .iter()
+                    .flat_map(|x| [Some(x.1), x.2 .1])
+                    .flatten(),
+            )
+        })
+        .filter(|h| h.is_finite())
         .fold(1e-6, f64::max)
         * 1.15;
-    let root = BitMapBackend::new(path, (1000, 600)).into_drawing_area();
+    let n = f.panels.len();
+    let cols = if n == 1 { 1 } else { n.min(3) };
+    let nrows = n.div_ceil(cols);
+    let (pw, ph) = if n == 1 {
+        (1000u32, 600u32)
+    } else {
+        (560, 340)
+    };
+    let root =
+        BitMapBackend::new(path, (pw * cols as u32, ph * nrows as u32 + 40)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut ch = ChartBuilder::on(&root)
-        .caption(f.title, (crate::plot::FONT_FAMILY, 18))
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..f.x_max.max(1e-3), 0.0..hmax)?;
-    ch.configure_mesh()
-        .x_desc("x from paddle [m]")
-        .y_desc(f.y_desc)
-        .draw()?;
-    for &(a, b) in f.spans {
-        ch.draw_series(std::iter::once(Rectangle::new(
-            [(a, 0.0), (b, hmax)],
-            CANOPY.mix(0.15).filled(),
-        )))?;
-    }
-    for (i, c) in f.runs.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = c.x.iter().copied().zip(c.y.iter().copied()).collect();
-        ch.draw_series(LineSeries::new(pts.clone(), colour(i)))?
-            .label(c.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(i)));
-        ch.draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour(i).filled())))?;
-        let refs: Vec<(f64, f64)> = f
-            .references
-            .iter()
-            .filter(|r| r.0 == c.label)
-            .map(|r| (r.1, r.2))
-            .collect();
-        if !refs.is_empty() {
-            ch.draw_series(
-                refs.iter()
-                    .map(|p| Cross::new(*p, 7, colour(i).stroke_width(3))),
-            )?
-            .label(format!("{}: reference", c.label))
-            .legend(move |(x, y)| Cross::new((x + 7, y), 5, colour(i).stroke_width(2)));
+    let (top, body) = root.split_vertically(40);
+    let style = TextStyle::from((crate::plot::FONT_FAMILY, 18).into_font()).color(&BLACK);
+    let w = top.estimate_text_size(f.title, &style)?.0 as i32;
+    top.draw_text(f.title, &style, (((pw * cols as u32) as i32 - w) / 2, 12))?;
+    for (panel, area) in f.panels.iter().zip(body.split_evenly((nrows, cols)).iter()) {
+        let mut b = ChartBuilder::on(area);
+        b.margin(10).x_label_area_size(35).y_label_area_size(60);
+        if !panel.title.is_empty() {
+            b.caption(&panel.title, (crate::plot::FONT_FAMILY, 16));
         }
+        let mut ch = b.build_cartesian_2d(0.0..f.x_max.max(1e-3), 0.0..hmax)?;
+        ch.configure_mesh()
+            .x_desc("x from paddle [m]")
+            .y_desc(f.y_desc)
+            .draw()?;
+        for &(a, b) in &panel.spans {
+            ch.draw_series(std::iter::once(Rectangle::new(
+                [(a, 0.0), (b, hmax)],
+                CANOPY.mix(0.15).filled(),
+            )))?;
+        }
+        for r in &panel.runs {
+            let c = colour(r.colour);
+            let pts: Vec<(f64, f64)> = r
+                .curve
+                .x
+                .iter()
+                .copied()
+                .zip(r.curve.y.iter().copied())
+                .collect();
+            ch.draw_series(LineSeries::new(pts.clone(), c))?
+                .label(r.curve.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], c));
+            ch.draw_series(pts.iter().map(|p| Circle::new(*p, 3, c.filled())))?;
+            if r.references.is_empty() {
+                continue;
+            }
+            ch.draw_series(r.references.iter().map(|(x, _, (lo, hi))| {
+                let (a, b) = (lo.unwrap_or(0.0), hi.unwrap_or(hmax));
+                PathElement::new(vec![(*x, a), (*x, b)], c.mix(0.35).stroke_width(5))
+            }))?;
+            ch.draw_series(
+                r.references
+                    .iter()
+                    .map(|(x, h, _)| Cross::new((*x, *h), 6, c.stroke_width(2))),
+            )?
+            .label(format!("{}: reference", r.curve.label))
+            .legend(move |(x, y)| Cross::new((x + 7, y), 5, c.stroke_width(2)));
+        }
+        legend(&mut ch)?;
     }
-    legend(&mut ch)?;
     root.present()?;
     Ok(())
 }
@@ -300,39 +359,132 @@ pub fn decay_figure(
     Ok(())
 }
 
-/// meadow's value against the reference for every check of a case (1:1 line; green pass, red
-/// fail).
+/// One check on `predicted_vs_reference.png`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckPoint {
+    /// The panel (the quantity and its unit).
+    pub axis: String,
+    /// The reference.
+    pub reference: f64,
+    /// meadow's value.
+    pub value: f64,
+    /// The interval the tolerance allows (`None`: unbounded on that side).
+    pub allowed: (Option<f64>, Option<f64>),
+    /// Whether the check passed.
+    pub pass: bool,
+}
+
+/// meadow's value against the reference for every check of a case with a reference: one panel
+/// per quantity (its unit on both axes), the 1:1 line, each check's allowed interval as a grey
+/// bar at its reference, passes as green discs and failures as red crosses. `skipped` checks
+/// (bounds without a reference, failed runs) are counted in the caption.
 pub fn predicted_vs_reference(
     path: &Path,
     name: &str,
-    pts: &[(f64, f64, bool)],
+    pts: &[CheckPoint],
+    skipped: usize,
 ) -> Result<(), DynErr> {
     crate::plot::init_fonts();
     if let Some(d) = path.parent() {
         std::fs::create_dir_all(d)?;
     }
-    let (lo, hi) = span(pts.iter().flat_map(|p| [p.0, p.1]));
-    let (lo, hi) = (lo.min(0.0), hi * 1.1);
-    let root = BitMapBackend::new(path, (700, 700)).into_drawing_area();
+    let mut axes: Vec<&str> = Vec::new();
+    for p in pts {
+        if !axes.contains(&p.axis.as_str()) {
+            axes.push(&p.axis);
+        }
+    }
+    if axes.is_empty() {
+        return Ok(());
+    }
+    let cols = axes.len().min(3);
+    let nrows = axes.len().div_ceil(cols);
+    let side = if cols == 1 { 620u32 } else { 470 };
+    let root = BitMapBackend::new(path, (side * cols as u32, side * nrows as u32 + 70))
+        .into_drawing_area();
     root.fill(&WHITE)?;
-    let mut ch = ChartBuilder::on(&root)
-        .caption(
-            format!("{name}: meadow against reference"),
-            (crate::plot::FONT_FAMILY, 18),
-        )
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
-        .build_cartesian_2d(lo..hi, lo..hi)?;
-    ch.configure_mesh()
-        .x_desc("reference")
-        .y_desc("meadow")
-        .draw()?;
-    ch.draw_series(LineSeries::new(vec![(lo, lo), (hi, hi)], BLACK))?;
-    ch.draw_series(pts.iter().map(|(r, v, ok)| {
-        let c = if *ok { COLOURS[2] } else { COLOURS[1] };
-        Circle::new((*r, *v), 5, c.filled())
-    }))?;
+    let (n_pass, n) = (pts.iter().filter(|p| p.pass).count(), pts.len());
+    let mut second = format!("{n_pass} of {n} checks within tolerance");
+    if skipped > 0 {
+        second += &format!("; {skipped} without a reference not drawn");
+    }
+    let (top, body) = root.split_vertically(70);
+    let style = TextStyle::from((crate::plot::FONT_FAMILY, 18).into_font()).color(&BLACK);
+    let centre = (side * cols as u32 / 2) as i32;
+    for (i, line) in [format!("{name}: meadow against the reference"), second]
+        .iter()
+        .enumerate()
+    {
+        let w = top.estimate_text_size(line, &style)?.0 as i32;
+        top.draw_text(line, &style, (centre - w / 2, 10 + 26 * i as i32))?;
+    }
+    let panels = body.split_evenly((nrows, cols));
+    for (axis, area) in axes.iter().zip(panels.iter()) {
+        let mine: Vec<&CheckPoint> = pts.iter().filter(|p| p.axis == *axis).collect();
+        let (lo, hi) = span(mine.iter().flat_map(|p| {
+            [p.reference, p.value]
+                .into_iter()
+                .chain(p.allowed.0)
+                .chain(p.allowed.1)
+                .filter(|x| x.is_finite())
+        }));
+        let pad = 0.08 * (hi - lo).max(1e-9 + 0.05 * hi.abs().max(lo.abs()));
+        let (lo, hi) = (lo - pad, hi + pad);
+        let mut ch = ChartBuilder::on(area)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(lo..hi, lo..hi)?;
+        ch.configure_mesh()
+            .x_desc(format!("reference: {axis}"))
+            .y_desc(format!("meadow: {axis}"))
+            .draw()?;
+        ch.draw_series(LineSeries::new(vec![(lo, lo), (hi, hi)], BLACK))?
+            .label("1:1")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
+        let grey = RGBColor(150, 150, 150);
+        let bars: Vec<_> = mine
+            .iter()
+            .map(|p| {
+                let (a, b) = (p.allowed.0.unwrap_or(lo), p.allowed.1.unwrap_or(hi));
+                PathElement::new(
+                    vec![(p.reference, a), (p.reference, b)],
+                    grey.stroke_width(6),
+                )
+            })
+            .collect();
+        ch.draw_series(bars)?
+            .label("allowed by the tolerance")
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 15, y)], grey.stroke_width(6))
+            });
+        let (ok, bad) = (COLOURS[2], COLOURS[1]);
+        let passed: Vec<_> = mine.iter().filter(|p| p.pass).collect();
+        let failed: Vec<_> = mine.iter().filter(|p| !p.pass).collect();
+        if !passed.is_empty() {
+            ch.draw_series(
+                passed
+                    .iter()
+                    .map(|p| Circle::new((p.reference, p.value), 5, ok.filled())),
+            )?
+            .label(format!("pass ({})", passed.len()))
+            .legend(move |(x, y)| Circle::new((x + 7, y), 4, ok.filled()));
+        }
+        if !failed.is_empty() {
+            ch.draw_series(
+                failed
+                    .iter()
+                    .map(|p| Cross::new((p.reference, p.value), 6, bad.stroke_width(3))),
+            )?
+            .label(format!("fail ({})", failed.len()))
+            .legend(move |(x, y)| Cross::new((x + 7, y), 5, bad.stroke_width(2)));
+        }
+        ch.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
     root.present()?;
     Ok(())
 }

@@ -56,7 +56,29 @@ pub fn evaluate(
         pass,
         source: c.source.clone(),
         note,
+        axis: c.quantity.axis(),
+        allowed: allowed(reference, &tol),
     }
+}
+
+/// The interval of values `tol` accepts around `reference` (what [`compare`] passes, less the
+/// finiteness test): `(lower, upper)`, `None` where unbounded.
+pub fn allowed(reference: Option<f64>, tol: &Tol) -> (Option<f64>, Option<f64>) {
+    let (mut lo, mut hi) = (None::<f64>, None::<f64>);
+    if let Some(r) = reference {
+        let half = tol.rel.map(|t| t * r.abs()).or(tol.abs);
+        if let Some(d) = half {
+            lo = Some(r - d);
+            hi = Some(r + d);
+        }
+    }
+    if let Some(m) = tol.min {
+        lo = Some(lo.map_or(m, |l| l.max(m)));
+    }
+    if let Some(m) = tol.max {
+        hi = Some(hi.map_or(m, |h| h.min(m)));
+    }
+    (lo, hi)
 }
 
 /// Compare `value` with `reference` under `tol`: `(error, pass)`. With `rel` the error is
@@ -111,4 +133,61 @@ pub fn tol_text(t: &Tol) -> String {
         parts.push(format!("≤ {m}"));
     }
     parts.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The interval `allowed` reports is exactly the set of finite values `compare` passes, for
+    /// relative, absolute and bound tolerances and their combinations.
+    #[test]
+    fn allowed_interval_is_what_compare_passes() {
+        let tols = [
+            Tol {
+                rel: Some(0.1),
+                ..Tol::default()
+            },
+            Tol {
+                abs: Some(0.02),
+                ..Tol::default()
+            },
+            Tol {
+                min: Some(0.05),
+                max: Some(0.45),
+                ..Tol::default()
+            },
+            Tol {
+                rel: Some(0.3),
+                min: Some(0.5),
+                ..Tol::default()
+            },
+            Tol {
+                abs: Some(0.5),
+                max: Some(-0.7),
+                ..Tol::default()
+            },
+            Tol {
+                max: Some(0.2),
+                ..Tol::default()
+            },
+        ];
+        for tol in &tols {
+            for reference in [Some(0.6), Some(-0.8), None] {
+                if tol.needs_reference() && reference.is_none() {
+                    continue;
+                }
+                let (lo, hi) = allowed(reference, tol);
+                for i in 0..=400 {
+                    let v = -1.5 + 3.0 * (i as f64 + 0.37) / 400.0;
+                    let inside = lo.is_none_or(|l| v >= l) && hi.is_none_or(|h| v <= h);
+                    assert_eq!(
+                        compare(v, reference, tol).1,
+                        inside,
+                        "{tol:?} {reference:?} {v}"
+                    );
+                }
+            }
+        }
+    }
 }

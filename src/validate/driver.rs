@@ -205,11 +205,11 @@ pub fn run_case_in(
                         let label = format!("{}/{name}", cfg.name);
                         s.spawn(move || {
                             let _slot = slots.acquire((case_index, j));
-                            eprintln!("{label}: running ({} thread(s))", opts.threads);
+                            eprintln!("{label}: started ({} thread(s))", opts.threads);
                             let t0 = std::time::Instant::now();
                             let r = (opts.runner)(&t, &n, case_dir, &d, opts.threads);
                             let secs = t0.elapsed().as_secs_f64();
-                            eprintln!("{label}: ended after {secs:.0} s");
+                            eprintln!("{label}: finished in {secs:.0} s");
                             let _ = tx.send((j, secs, r));
                         });
                         pending.insert(j, (text, dir, name));
@@ -450,7 +450,9 @@ impl Execution<'_> {
         let mut failures = self.failures.clone();
         failures.sort_by_key(|(j, _)| *j);
         checks.extend(failures.iter().map(|(_, f)| CheckResult::failed_run(f)));
-        if let Err(e) = figures::case_figures(&ctx, cfg, &instances, rows, &self.out_root) {
+        if let Err(e) =
+            figures::case_figures(&ctx, cfg, self.plan.tier, &instances, rows, &self.out_root)
+        {
             eprintln!("validate {}: figures: {e}", cfg.name);
         }
         CaseReport {

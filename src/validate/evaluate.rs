@@ -122,6 +122,11 @@ impl Ctx<'_> {
         Ok(self.crossings(r, gauge)?.hrms)
     }
 
+    /// Zero-down-crossing H1/3 of `gauge` over the analysis window.
+    pub fn h13(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
+        Ok(self.crossings(r, gauge)?.h13)
+    }
+
     fn crossings(
         &self,
         r: &RunResult,
@@ -235,7 +240,7 @@ impl Ctx<'_> {
             }
             Quantity::H13 { run, at } => {
                 let r = self.run(run, row)?;
-                mean_over(at, |g| Ok(self.crossings(r, g)?.h13))
+                mean_over(at, |g| self.h13(r, g))
             }
             Quantity::Kr { run, pair } => self.kr(self.run(run, row)?, pair),
             Quantity::DecayBeta { .. } => {

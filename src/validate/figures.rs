@@ -1,11 +1,13 @@
 //! The figures of a case, computed with the functions its checks use ([`Ctx`]) so that each
 //! shows what was judged: per run `timeseries.png` (the analysis window shaded) and
 //! `spectra.png` (the Welch spectra of the checks' window and segments, the band of the spectral
-//! checks shaded, the wavemaker's target density); per case `heights_along_flume.png` (Hrms over
-//! the window at every elevation gauge of every run, with the reference of every Hrms check at
-//! one gauge) and `decay_<run>.png` for every `decay_beta` check (the fitted points, the fit and
-//! the closed-form reference). `predicted_vs_reference.png` is drawn with the summary
-//! ([`super::report`]).
+//! checks shaded, the wavemaker's target density); per case `heights_along_flume.png` in the
+//! height measure most of its checks read at gauges (first harmonic, Hm0 over the band, Hrms or
+//! H1/3 over the window; `heights_along_flume_<measure>.png` for each further one; Hrms when no
+//! check reads a height), one panel per series row, with the reference of every check at one
+//! gauge and the interval its tolerance allows; and `decay_<run>.png` for every `decay_beta`
+//! check (the fitted points, the fit and the closed-form reference).
+//! `predicted_vs_reference.png` is drawn with the summary ([`super::report`]).
 
 use super::assemble::Vars;
 use super::config::CaseConfig;
@@ -13,6 +15,7 @@ use super::evaluate::{run_name, Ctx};
 use super::plan::Instance;
 use super::quantity::{Gauges, Quantity, Reference};
 use super::record::RunResult;
+use super::spec::Tier;
 use crate::plot::validation::{self as plot, Curve};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -23,6 +26,7 @@ type DynErr = Box<dyn std::error::Error>;
 pub fn case_figures(
     ctx: &Ctx,
     cfg: &CaseConfig,
+    tier: Tier,
     instances: &[Instance],
     rows: &[(Option<String>, Vars)],
     out_root: &Path,
@@ -30,8 +34,7 @@ pub fn case_figures(
     for (name, r) in ctx.runs {
         run_figures(ctx, name, r)?;
     }
-    let refs = reference_heights(ctx, cfg, instances, rows);
-    heights_along_flume(ctx, &out_root.join("heights_along_flume.png"), &refs)?;
+    heights_figures(ctx, cfg, tier, instances, rows, out_root)?;
     decay_figures(ctx, cfg, instances, rows, out_root)
 }
 
@@ -120,70 +123,295 @@ fn spectra(ctx: &Ctx, name: &str, r: &RunResult, gauges: &[&str]) -> Result<(), 
     )
 }
 
-/// Hrms over the analysis window at every elevation gauge of every run, against x.
+/// A wave height read at one gauge, as the checks read it ([`Ctx`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Measure {
+    /// First-harmonic height 2a₁ of a regular wave.
+    H1,
+    /// Spectral Hm0 over the analysis band.
+    Hm0,
+    /// Zero-down-crossing Hrms.
+    Hrms,
+    /// Zero-down-crossing H1/3.
+    H13,
+}
+
+impl Measure {
+    /// The measure of a height quantity (`None` for anything else).
+    pub fn of(q: &Quantity) -> Option<Measure> {
+        Some(match q {
+            Quantity::Harmonic1 { .. } => Measure::H1,
+            Quantity::Hm0 { .. } => Measure::Hm0,
+            Quantity::Hrms { .. } => Measure::Hrms,
+            Quantity::H13 { .. } => Measure::H13,
+            Quantity::DecayBeta { height, .. } | Quantity::Attenuation { height, .. } => {
+                match height {
+                    super::quantity::Height::Hrms => Measure::Hrms,
+                    super::quantity::Height::Hm0 => Measure::Hm0,
+                    super::quantity::Height::Incident => return None,
+                }
+            }
+            _ => return None,
+        })
+    }
+
+    fn read(self, ctx: &Ctx, r: &RunResult, gauge: &str) -> Result<f64, String> {
+        match self {
+            Measure::H1 => Ok(2.0 * ctx.harmonic(r, gauge, 1)?),
+            Measure::Hm0 => {
+                let (lo, hi) = ctx.band(r);
+                super::evaluate::stats(&ctx.spectrum(r, gauge)?, Some(lo), Some(hi)).map(|s| s.hm0)
+            }
+            Measure::Hrms => ctx.hrms(r, gauge),
+            Measure::H13 => ctx.h13(r, gauge),
+        }
+    }
+
+    /// What the y axis shows.
+    fn axis(self) -> &'static str {
+        match self {
+            Measure::H1 => "first-harmonic height H1 = 2a1 [m]",
+            Measure::Hm0 => "Hm0 over the band [m]",
+            Measure::Hrms => "zero-down-crossing Hrms [m]",
+            Measure::H13 => "zero-down-crossing H1/3 [m]",
+        }
+    }
+
+    /// The file suffix of a second measure's figure.
+    fn suffix(self) -> &'static str {
+        match self {
+            Measure::H1 => "h1",
+            Measure::Hm0 => "hm0",
+            Measure::Hrms => "hrms",
+            Measure::H13 => "h13",
+        }
+    }
+}
+
+/// A check's reference at one gauge on a heights figure: the run, x, the reference and the
+/// interval the tolerance allows.
+#[derive(Debug, Clone)]
+pub struct HeightReference {
+    /// The (expanded) run name.
+    pub run: String,
+    /// The measure the check reads.
+    pub measure: Measure,
+    /// Gauge position [m].
+    pub x: f64,
+    /// The reference [m].
+    pub value: f64,
+    /// What the tolerance allows.
+    pub allowed: (Option<f64>, Option<f64>),
+}
+
+/// The data of a heights figure: its panels, the flume length and the analysis windows of its
+/// runs.
+pub struct Heights {
+    /// The panels (groups without a run that reads the measure are left out).
+    pub panels: Vec<plot::HeightsPanel>,
+    /// The longest flume [m].
+    pub x_max: f64,
+    /// The distinct analysis windows of the runs drawn.
+    pub windows: Vec<(f64, f64)>,
+}
+
+/// What [`heights_along_flume`] draws, computed with the checks' own functions.
+pub fn heights_panels(
+    ctx: &Ctx,
+    measure: Measure,
+    groups: &[(String, Vec<String>)],
+    colours: &BTreeMap<String, usize>,
+    references: &[HeightReference],
+) -> Heights {
+    let mut panels = Vec::new();
+    let mut x_max: f64 = 1.0;
+    let mut windows = Vec::new();
+    for (title, names) in groups {
+        let mut runs = Vec::new();
+        let mut spans = Vec::new();
+        for name in names {
+            let Some(r) = ctx.runs.get(name) else {
+                continue;
+            };
+            let mut pts: Vec<(f64, f64)> = r
+                .case
+                .gauges
+                .iter()
+                .filter(|g| g.kind.is_elevation())
+                .filter_map(|g| {
+                    let h = measure.read(ctx, r, &g.name).ok()?;
+                    h.is_finite().then_some((g.x, h))
+                })
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let colour = colours.get(name).copied().unwrap_or(runs.len());
+            runs.push(plot::HeightsRun {
+                colour,
+                curve: Curve {
+                    label: name.clone(),
+                    x: pts.iter().map(|p| p.0).collect(),
+                    y: pts.iter().map(|p| p.1).collect(),
+                },
+                references: references
+                    .iter()
+                    .filter(|h| &h.run == name && h.measure == measure)
+                    .map(|h| (h.x, h.value, h.allowed))
+                    .collect(),
+            });
+            for p in &r.case.vegetation {
+                if !spans.contains(&(p.x_start, p.x_end)) {
+                    spans.push((p.x_start, p.x_end));
+                }
+            }
+            x_max = x_max.max(r.case.flume.length);
+            let w = ctx.window(r);
+            if !windows.contains(&w) {
+                windows.push(w);
+            }
+        }
+        if !runs.is_empty() {
+            panels.push(plot::HeightsPanel {
+                title: title.clone(),
+                runs,
+                spans,
+            });
+        }
+    }
+    Heights {
+        panels,
+        x_max,
+        windows,
+    }
+}
+
+/// The heights along the flume in `measure` at every elevation gauge of every run, one panel
+/// per group of runs (`groups`: panel title and run names), shared axes, each run's colour index
+/// from `colours` (so a run keeps its colour from panel to panel; the next free index if absent),
+/// with the references of the checks that read this measure at a gauge.
 pub fn heights_along_flume(
     ctx: &Ctx,
     path: &Path,
-    references: &[(String, f64, f64)],
+    measure: Measure,
+    groups: &[(String, Vec<String>)],
+    colours: &BTreeMap<String, usize>,
+    references: &[HeightReference],
 ) -> Result<(), DynErr> {
-    if ctx.runs.is_empty() {
+    let Heights {
+        panels,
+        x_max,
+        windows,
+    } = heights_panels(ctx, measure, groups, colours, references);
+    if panels.is_empty() {
         return Ok(());
     }
-    let mut runs = Vec::new();
-    let mut spans = Vec::new();
-    let mut x_max: f64 = 1.0;
-    for (name, r) in ctx.runs {
-        let mut pts: Vec<(f64, f64)> = r
-            .case
-            .gauges
-            .iter()
-            .filter(|g| g.kind.is_elevation())
-            .filter_map(|g| Some((g.x, ctx.hrms(r, &g.name).ok().filter(|h| h.is_finite())?)))
-            .collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        runs.push(Curve {
-            label: name.clone(),
-            x: pts.iter().map(|p| p.0).collect(),
-            y: pts.iter().map(|p| p.1).collect(),
-        });
-        for p in &r.case.vegetation {
-            if !spans.contains(&(p.x_start, p.x_end)) {
-                spans.push((p.x_start, p.x_end));
-            }
-        }
-        x_max = x_max.max(r.case.flume.length);
+    let window = match windows.as_slice() {
+        [(t0, t1)] => format!("t = {t0:.1}-{t1:.1} s"),
+        _ => "each run's analysis window".to_string(),
+    };
+    let canopy = panels.iter().any(|p| !p.spans.is_empty());
+    let refs = panels
+        .iter()
+        .any(|p| p.runs.iter().any(|r| !r.references.is_empty()));
+    let mut title = format!("{} over {window}", measure.axis().trim_end_matches(" [m]"));
+    if canopy {
+        title += "; shaded: canopy";
+    }
+    if refs {
+        title += "; crosses: the checks' references, bars: their tolerance";
     }
     plot::heights_along_flume(
         path,
         &plot::HeightsFigure {
-            title: "zero-down-crossing Hrms over the analysis window (shaded: canopy; crosses: \
-                    the checks' references)",
-            y_desc: "Hrms [m]",
-            runs: &runs,
-            references,
-            spans: &spans,
+            title: &title,
+            y_desc: measure.axis(),
+            panels: &panels,
             x_max,
         },
     )
 }
 
-/// `(run, gauge x, reference)` of every Hrms check at one gauge whose reference evaluates.
+/// Every `heights_along_flume*.png` of a case: one per height measure its checks read (the
+/// measure most checks read in `heights_along_flume.png`, others with a suffix), or Hrms when no
+/// check reads a height; a series case gets a panel per row.
+fn heights_figures(
+    ctx: &Ctx,
+    cfg: &CaseConfig,
+    tier: Tier,
+    instances: &[Instance],
+    rows: &[(Option<String>, Vars)],
+    out_root: &Path,
+) -> Result<(), DynErr> {
+    let mut counts: BTreeMap<Measure, usize> = BTreeMap::new();
+    for i in instances {
+        if let Some(m) = Measure::of(&cfg.checks[i.check].quantity) {
+            *counts.entry(m).or_default() += 1;
+        }
+    }
+    let mut measures: Vec<(Measure, usize)> = counts.into_iter().collect();
+    measures.sort_by_key(|(m, n)| (std::cmp::Reverse(*n), *m));
+    if measures.is_empty() {
+        measures.push((Measure::Hrms, 0));
+    }
+    let refs = reference_heights(ctx, cfg, tier, instances, rows);
+    // A run keeps the colour of its definition from row to row.
+    let mut colours = BTreeMap::new();
+    let mut groups = Vec::new();
+    for (row, _) in rows {
+        let mut names = Vec::new();
+        for (k, d) in cfg.runs.iter().enumerate() {
+            let n = run_name(&d.name, row.as_deref());
+            if ctx.runs.contains_key(&n) {
+                colours.insert(n.clone(), k);
+                names.push(n);
+            }
+        }
+        let title = row.as_ref().map(|k| format!("row {k}")).unwrap_or_default();
+        groups.push((title, names));
+    }
+    for (j, (m, _)) in measures.iter().enumerate() {
+        let file = match j {
+            0 => "heights_along_flume.png".to_string(),
+            _ => format!("heights_along_flume_{}.png", m.suffix()),
+        };
+        heights_along_flume(ctx, &out_root.join(file), *m, &groups, &colours, &refs)?;
+    }
+    Ok(())
+}
+
+/// `(run, gauge x, reference)` of every height check at one gauge whose reference evaluates,
+/// with the interval its tolerance allows.
 fn reference_heights(
     ctx: &Ctx,
     cfg: &CaseConfig,
+    tier: Tier,
     instances: &[Instance],
     rows: &[(Option<String>, Vars)],
-) -> Vec<(String, f64, f64)> {
+) -> Vec<HeightReference> {
     let mut out = Vec::new();
     for i in instances {
         let c = &cfg.checks[i.check];
-        let (
-            Quantity::Hrms {
-                run,
-                at: Gauges::One(g),
-            },
-            Some(rf),
-        ) = (&c.quantity, &c.reference)
+        let (Some(measure), Some(rf)) = (Measure::of(&c.quantity), &c.reference) else {
+            continue;
+        };
+        let (Quantity::Hrms {
+            run,
+            at: Gauges::One(g),
+        }
+        | Quantity::Hm0 {
+            run,
+            at: Gauges::One(g),
+        }
+        | Quantity::H13 {
+            run,
+            at: Gauges::One(g),
+        }
+        | Quantity::Harmonic1 {
+            run,
+            at: Gauges::One(g),
+        }) = &c.quantity
         else {
             continue;
         };
@@ -193,8 +421,17 @@ fn reference_heights(
         let (Some(r), Ok(v)) = (ctx.runs.get(&rn), ctx.reference(rf, row, &vars, rows)) else {
             continue;
         };
+        let Some(tol) = c.tolerance.get(tier) else {
+            continue;
+        };
         if let Ok(x) = r.gauge_x(g) {
-            out.push((rn, x, v));
+            out.push(HeightReference {
+                run: rn,
+                measure,
+                x,
+                value: v,
+                allowed: super::check::allowed(Some(v), tol),
+            });
         }
     }
     out

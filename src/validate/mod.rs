@@ -107,6 +107,14 @@ pub struct CheckResult {
     /// Why it could not be evaluated, if so.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// What the quantity is, with its unit ([`quantity::Quantity::axis`]; empty for a failed
+    /// run): the panel of `predicted_vs_reference.png` it is drawn in.
+    #[serde(skip)]
+    pub axis: &'static str,
+    /// The interval the tolerance allows the value (lower, upper; `None`: unbounded), from the
+    /// reference and the tolerance as [`check::compare`] judges them.
+    #[serde(skip)]
+    pub allowed: (Option<f64>, Option<f64>),
 }
 
 impl CheckResult {
@@ -121,6 +129,8 @@ impl CheckResult {
             pass: false,
             source: "-".into(),
             note: Some(why.to_string()),
+            axis: "",
+            allowed: (None, None),
         }
     }
 }

@@ -214,6 +214,28 @@ impl Quantity {
         matches!(self, Quantity::RmsRelError { .. })
     }
 
+    /// What the quantity is, with its unit: the axis it is drawn on. Checks of one case with
+    /// the same axis share a panel of `predicted_vs_reference.png`.
+    pub fn axis(&self) -> &'static str {
+        match self {
+            Quantity::Hm0 { .. } => "Hm0 [m]",
+            Quantity::Tp { .. } => "Tp [s]",
+            Quantity::Hrms { .. } => "Hrms [m]",
+            Quantity::H13 { .. } => "H1/3 [m]",
+            Quantity::Kr { .. } => "Kr [-]",
+            Quantity::DecayBeta { .. } => "decay coefficient beta [1/m]",
+            Quantity::Attenuation { .. } => "attenuation 1 - H/H0 [-]",
+            Quantity::LowFreqVariance { .. }
+            | Quantity::FreeLongWaveVariance { .. }
+            | Quantity::IncidentFreeLongWaveVariance { .. } => "long-wave variance [m²]",
+            Quantity::Harmonic1 { .. } => "first-harmonic height H1 = 2a1 [m]",
+            Quantity::Harmonic2 { .. } => "second-harmonic amplitude a2 [m]",
+            Quantity::Harmonic2Spread { .. } => "a2 spread (max - min)/mean [-]",
+            Quantity::Ratio { .. } => "ratio [-]",
+            Quantity::RmsRelError { .. } => "RMS relative error [-]",
+        }
+    }
+
     /// A short label, e.g. `Hm0 order2@g3+g5`.
     pub fn label(&self) -> String {
         let at = |g: &Gauges| g.names().join("+");

@@ -4,6 +4,7 @@
 //! `predicted_vs_reference.png`.
 
 use super::CaseReport;
+use crate::plot::validation::CheckPoint;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -90,17 +91,26 @@ pub fn write(dir: &Path, cases: &[CaseReport]) -> anyhow::Result<()> {
         serde_json::to_string_pretty(&json)?,
     )?;
     for c in cases {
-        let pts: Vec<(f64, f64, bool)> = c
+        let pts: Vec<CheckPoint> = c
             .checks
             .iter()
             .filter_map(|k| match (k.reference, k.value) {
-                (Some(r), Some(v)) if r != 0.0 => Some((r, v, k.pass)),
+                (Some(r), Some(v)) if r.is_finite() && v.is_finite() && !k.axis.is_empty() => {
+                    Some(CheckPoint {
+                        axis: k.axis.to_string(),
+                        reference: r,
+                        value: v,
+                        allowed: k.allowed,
+                        pass: k.pass,
+                    })
+                }
                 _ => None,
             })
             .collect();
         if !pts.is_empty() {
             let p = dir.join(&c.name).join("predicted_vs_reference.png");
-            crate::plot::validation::predicted_vs_reference(&p, &c.name, &pts)
+            let skipped = c.checks.len() - pts.len();
+            crate::plot::validation::predicted_vs_reference(&p, &c.name, &pts, skipped)
                 .map_err(|e| anyhow::anyhow!("figure {}: {e}", p.display()))?;
         }
     }
