@@ -4,8 +4,9 @@
 //!
 //! ```text
 //! cargo run --release --example standing_wave -- [key=value ...]
-//!   period=1.2 depth=0.5 amp=0.02 hdp=12 periods=10 threads=1 num="viscosity = 0.0"
+//!   period=1.2 depth=0.5 amp=0.02 hdp=12 periods=10 threads=1 num="viscosity = 0.0" peaks=1
 //! ```
+//! `peaks=1` also prints every peak of the modal amplitude (time, amplitude over a).
 //! `num` is parsed as the case file's `[numerics]` (`;` separates lines); coefsound defaults
 //! to 10 (the validation numerics).
 use meadow::case::flume::NumericsFile;
@@ -72,5 +73,10 @@ fn main() {
             d.loss_per_m(g),
             d.cg
         );
+    }
+    if f("peaks", 0.0) > 0.0 {
+        for (t, a) in &d.peaks {
+            println!("peak t {t:.3} s  a/a0 {a:.5}");
+        }
     }
 }

@@ -389,6 +389,39 @@ source = "Stokes a2 of the target height"
     assert!((rf - mean).abs() < 1e-12 * mean, "{rf} vs {mean}");
 }
 
+/// `stream1` (the first-harmonic height of Fenton's stream-function wave of the target height)
+/// tends to the target height for a small wave (the odd harmonics that make 2E₁ < H are
+/// O((kH)²) of it): a record whose first harmonic is exactly H/2 passes within 0.2 % at
+/// H = 0.01 m, T 2 s, h 0.5 m.
+#[test]
+fn stream1_reference_tends_to_the_target_height_for_a_small_wave() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("h1ref");
+    let case = CASE.replace("height = 0.1", "height = 0.01");
+    write_case(
+        &dir,
+        &case,
+        r#"
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "harmonic1", run = "r", at = "b" }
+reference = { theory = { name = "stream1", run = "r" } }
+tolerance = { quick = { rel = 0.002 } }
+source = "small-wave limit of the stream-function wave"
+"#,
+    );
+    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
+        write_gauges(toml, out, &|_, _, t| 0.005 * (PI * t).cos());
+        Ok(())
+    };
+    let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
+    let c = &r.checks[0];
+    assert!(c.pass, "{c:?}");
+    // and below H: the fundamental of a nonlinear wave carries less than its height
+    assert!(c.reference.unwrap() < 0.01, "{c:?}");
+}
+
 /// `--reuse` does not take a run whose summary reports another vegetation (Cd) than this build
 /// derives from the same case text: the same toml with a stale Cd in its summary.json is run
 /// again; with the Cd this build derives it is reused.

@@ -206,21 +206,6 @@ pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr>
     if f.panels.is_empty() {
         return Ok(());
     }
-    let hmax = f
-        .panels
-        .iter()
-        .flat_map(|p| p.runs.iter())
-        .flat_map(|r| {
-            r.curve.y.iter().copied().chain(
-                r.references
-                    .iter()
-                    .flat_map(|x| [Some(x.1), x.2 .1])
-                    .flatten(),
-            )
-        })
-        .filter(|h| h.is_finite())
-        .fold(1e-6, f64::max)
-        * 1.15;
     let n = f.panels.len();
     let cols = if n == 1 { 1 } else { n.min(3) };
     let nrows = n.div_ceil(cols);
@@ -242,14 +227,15 @@ pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr>
         if !panel.title.is_empty() {
             b.caption(&panel.title, (crate::plot::FONT_FAMILY, 16));
         }
-        let mut ch = b.build_cartesian_2d(0.0..f.x_max.max(1e-3), 0.0..hmax)?;
+        let (hmin, hmax) = height_range(panel);
+        let mut ch = b.build_cartesian_2d(0.0..f.x_max.max(1e-3), hmin..hmax)?;
         ch.configure_mesh()
             .x_desc("x from paddle [m]")
             .y_desc(f.y_desc)
             .draw()?;
         for &(a, b) in &panel.spans {
             ch.draw_series(std::iter::once(Rectangle::new(
-                [(a, 0.0), (b, hmax)],
+                [(a, hmin), (b, hmax)],
                 CANOPY.mix(0.15).filled(),
             )))?;
         }
@@ -270,7 +256,7 @@ pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr>
                 continue;
             }
             ch.draw_series(r.references.iter().map(|(x, _, (lo, hi))| {
-                let (a, b) = (lo.unwrap_or(0.0), hi.unwrap_or(hmax));
+                let (a, b) = (lo.unwrap_or(hmin).max(hmin), hi.unwrap_or(hmax).min(hmax));
                 PathElement::new(vec![(*x, a), (*x, b)], c.mix(0.35).stroke_width(5))
             }))?;
             ch.draw_series(
@@ -285,6 +271,34 @@ pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr>
     }
     root.present()?;
     Ok(())
+}
+
+/// The height axis of a panel: from zero, or zoomed onto the data (heights, references and
+/// tolerance bars) when their spread is under 60 % of the largest, so that a few per cent show.
+fn height_range(panel: &HeightsPanel) -> (f64, f64) {
+    let (lo, hi) = span(
+        panel
+            .runs
+            .iter()
+            .flat_map(|r| {
+                r.curve.y.iter().copied().chain(
+                    r.references
+                        .iter()
+                        .flat_map(|x| [Some(x.1), x.2 .0, x.2 .1])
+                        .flatten(),
+                )
+            })
+            .filter(|h| h.is_finite()),
+    );
+    if hi.is_nan() || hi <= 0.0 {
+        return (0.0, 1e-6);
+    }
+    if lo > 0.4 * hi {
+        let pad = 0.15 * (hi - lo).max(0.01 * hi);
+        (lo - pad, hi + pad)
+    } else {
+        (0.0, hi * 1.15)
+    }
 }
 
 /// A decay fit: the points `(x, H)` it used, the fitted hyperbola `H0/(1 + β(x − x0))` and,

@@ -60,6 +60,8 @@ pub struct StandingDecay {
     pub gamma_viscous: f64,
     /// The modal amplitude (over a) at the first and last peak.
     pub first_last: (f64, f64),
+    /// Every peak of the modal amplitude: (t [s], amplitude over a).
+    pub peaks: Vec<(f64, f64)>,
     /// Particles (fluid and walls).
     pub particles: usize,
     /// Steps taken.
@@ -149,6 +151,7 @@ impl StandingWave {
                 peaks.first().map_or(f64::NAN, |p| p.1),
                 peaks.last().map_or(f64::NAN, |p| p.1),
             ),
+            peaks,
             particles: sim.p.len(),
             steps,
         })

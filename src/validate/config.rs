@@ -1161,6 +1161,7 @@ impl Scope<'_> {
                 mean_over: list(run, mean_over)?,
                 run: run.clone(),
             },
+            F::Stream1 { run } => Theory::Stream1 { run: run.clone() },
             F::BoundLongWave { run, at } => Theory::BoundLongWave {
                 at: self.gauge(run, at)?,
                 run: run.clone(),

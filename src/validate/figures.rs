@@ -209,7 +209,7 @@ pub struct HeightReference {
 pub struct Heights {
     /// The panels (groups without a run that reads the measure are left out).
     pub panels: Vec<plot::HeightsPanel>,
-    /// The longest flume [m].
+    /// The x axis's end [m]: a metre past the farthest gauge or canopy end (at most the flume).
     pub x_max: f64,
     /// The distinct analysis windows of the runs drawn.
     pub windows: Vec<(f64, f64)>,
@@ -266,7 +266,16 @@ pub fn heights_panels(
                     spans.push((p.x_start, p.x_end));
                 }
             }
-            x_max = x_max.max(r.case.flume.length);
+            let far = pts.last().map_or(0.0, |p| p.0);
+            let canopy_end = r
+                .case
+                .vegetation
+                .iter()
+                .map(|p| p.x_end)
+                .fold(0.0, f64::max);
+            x_max = x_max
+                .max(far.max(canopy_end) + 1.0)
+                .min(r.case.flume.length);
             let w = ctx.window(r);
             if !windows.contains(&w) {
                 windows.push(w);
@@ -370,6 +379,16 @@ fn heights_figures(
         }
         let title = row.as_ref().map(|k| format!("row {k}")).unwrap_or_default();
         groups.push((title, names));
+    }
+    // Without a series, a panel per run when more than one run has references of its own (each
+    // is judged against its own target).
+    let judged: std::collections::BTreeSet<&str> = refs.iter().map(|r| r.run.as_str()).collect();
+    if rows.len() == 1 && rows[0].0.is_none() && judged.len() > 1 {
+        groups = groups[0]
+            .1
+            .iter()
+            .map(|n| (n.clone(), vec![n.clone()]))
+            .collect();
     }
     for (j, (m, _)) in measures.iter().enumerate() {
         let file = match j {

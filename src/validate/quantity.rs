@@ -146,6 +146,10 @@ pub enum Theory {
         run: String,
         mean_over: Option<Vec<String>>,
     },
+    /// The first-harmonic height 2E₁ of Fenton's stream-function wave of the target height H:
+    /// what a steady nonlinear wave of height H carries in its fundamental (2E₁ < H by the odd
+    /// harmonics, 2.3 % at H 0.06 m, T 2 s, h 0.4 m).
+    Stream1 { run: String },
     /// Variance of the wavemaker target's bound long wave at `at` [m²].
     BoundLongWave { run: String, at: String },
 }
@@ -307,6 +311,7 @@ impl Theory {
             | Theory::MendezLosada { run, .. }
             | Theory::Stokes2 { run, .. }
             | Theory::Stream2 { run, .. }
+            | Theory::Stream1 { run }
             | Theory::BoundLongWave { run, .. } => run,
         }
     }
@@ -318,7 +323,7 @@ impl Theory {
             Theory::DalrympleStream { .. } => "Dalrymple energy balance, stream-function wave",
             Theory::MendezLosada { .. } => "Mendez & Losada (2004)",
             Theory::Stokes2 { .. } => "Stokes second order",
-            Theory::Stream2 { .. } => "stream-function wave (Fenton 1988)",
+            Theory::Stream2 { .. } | Theory::Stream1 { .. } => "stream-function wave (Fenton 1988)",
             Theory::BoundLongWave { .. } => "bound long wave (Schäffer 1996)",
             Theory::TargetHeight { .. } | Theory::TargetPeriod { .. } => "wavemaker target",
         }

@@ -7,7 +7,8 @@
 //!   balance with Fenton's (1988) stream-function wave ([`dalrymple_stream_beta`]);
 //! * the second harmonic of a regular wave: Stokes' ([`crate::theory::stokes`]) or the
 //!   stream-function wave's ([`crate::theory::stream`]), of the target height or of the
-//!   fundamental measured at each gauge;
+//!   fundamental measured at each gauge; the stream-function wave's first-harmonic height 2E₁
+//!   of the target height;
 //! * the variance of the wavemaker target's bound long wave ([`super::long_wave`]).
 //!
 //! The Cd of a vegetation theory is the one the run used ([`RunResult::cd_used`]); the canopy
@@ -74,6 +75,14 @@ pub fn theory(ctx: &Ctx, t: &Theory, row: Option<&str>) -> Result<f64, String> {
         }
         Theory::Stokes2 { mean_over: g, .. } => second_harmonic(ctx, r, g.as_deref(), false),
         Theory::Stream2 { mean_over: g, .. } => second_harmonic(ctx, r, g.as_deref(), true),
+        Theory::Stream1 { .. } => {
+            let period = regular_period(r, "a first-harmonic reference")?;
+            let height = r.case.wavemaker.height().expect("regular waves");
+            let wave = WaveFamily::closed_flume(depth, period)
+                .wave(height)
+                .map_err(|e| e.to_string())?;
+            Ok(2.0 * wave.eta_harmonic(1))
+        }
         Theory::BoundLongWave { at, .. } => long_wave::target_variance(&r.case, r.gauge_x(at)?),
     }
 }

@@ -568,6 +568,9 @@ pub enum TheoryFile {
         #[serde(default)]
         mean_over: Option<GaugeList>,
     },
+    /// The first-harmonic height 2E₁ of Fenton's (1988) stream-function wave of the target
+    /// height.
+    Stream1 { run: String },
     /// Variance of the bound long wave of the wavemaker target `at` the gauge [m²].
     BoundLongWave { run: String, at: GaugeAt },
 }
