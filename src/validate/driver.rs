@@ -330,10 +330,15 @@ impl Execution<'_> {
         })
     }
 
-    /// Read back a finished run; false (and a failure recorded) if it has no results.
+    /// Read back a finished run (its wall time from its `summary.json` when it has one); false
+    /// (and a failure recorded) if it has no results.
     fn load(&mut self, j: usize, rn: &str, run_dir: &Path, text: &str) -> bool {
         match RunResult::load(run_dir, text, &self.cfg.dir) {
             Ok(r) => {
+                // The solver's own wall time, also for a reused or replayed run.
+                if let Ok(Some(s)) = &r.summary {
+                    self.run_seconds.insert(rn.to_string(), s.wall_seconds);
+                }
                 self.results.insert(rn.to_string(), r);
                 true
             }
