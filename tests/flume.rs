@@ -679,7 +679,9 @@ fn default_and_bench_cases_validate() {
         .unwrap()
         .validate("default")
         .unwrap();
-    assert!(c.flume.depth / c.particles.dp >= 20.0 - 1e-9);
+    // the full validation tier's resolution, and nothing the limits warn of
+    assert!(c.flume.depth / c.particles.dp >= 12.0 - 1e-9);
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
     let b = meadow::sph::bench_case(0.02).unwrap();
     assert_eq!(
         (b.flume.length, b.flume.depth, b.particles.dp),

@@ -422,6 +422,58 @@ source = "small-wave limit of the stream-function wave"
     assert!(c.reference.unwrap() < 0.01, "{c:?}");
 }
 
+/// The table `meadow run` ends with, on a record of known waves: an incident wave of amplitude
+/// a = 0.05 m and a reflected one of 0.1 a (T 2 s, h 0.5 m, k by Newton on the dispersion
+/// relation written out here): Kr = 0.1, each gauge's first harmonic 2a|1 + 0.1 e^{2ikx}|, the
+/// zero-crossing period T; the window starts after the ramp and the front at the last gauge.
+#[test]
+fn run_answer_reads_known_incident_and_reflected_waves() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = CASE.replace(
+        "[run]",
+        "[flume.damping]\nx_start = 10.0\nx_end = 20.0\n[run]",
+    );
+    std::fs::write(dir.join("case.toml"), &case).unwrap();
+    let (w, h) = (PI, 0.5);
+    let mut k = w * w / 9.81;
+    for _ in 0..50 {
+        let f = 9.81 * k * (k * h).tanh() - w * w;
+        let df = 9.81 * ((k * h).tanh() + k * h / (k * h).cosh().powi(2));
+        k -= f / df;
+    }
+    let a = 0.05;
+    write_gauges(&case, &dir, &|_, x, t| {
+        a * (w * t - k * x).cos() + 0.1 * a * (w * t + k * x).cos()
+    });
+    let ans = validate::answer::answer(&dir).unwrap();
+    assert_eq!(ans.gauges.len(), 3);
+    assert!((ans.kr.unwrap() - 0.1).abs() < 1e-3, "{:?}", ans.kr);
+    for g in &ans.gauges {
+        let expect = 2.0
+            * a
+            * ((1.0 + 0.1 * (2.0 * k * g.x).cos()).powi(2) + (0.1 * (2.0 * k * g.x).sin()).powi(2))
+                .sqrt();
+        assert!(
+            (g.height - expect).abs() < 1e-4 * expect,
+            "{g:?} vs {expect}"
+        );
+        assert!((g.period - 2.0).abs() < 0.01, "{g:?}");
+    }
+    assert_eq!((ans.target_height, ans.target_period), (0.1, 2.0));
+    // front at the farthest gauge (6 m) by linear c_g, plus two periods, after the default ramp
+    let n = k * h;
+    let cg = 0.5 * w / k * (1.0 + 2.0 * n / (2.0 * n).sinh());
+    assert!(ans.window.0 > 6.0 / cg + 4.0, "{:?}", ans.window);
+    let table = ans.table();
+    assert!(
+        table.contains("H1 = 2a1") && table.contains("Kr = 0.100"),
+        "{table}"
+    );
+    assert!(dir.join("heights_along_flume.png").is_file());
+}
+
 /// `--reuse` does not take a run whose summary reports another vegetation (Cd) than this build
 /// derives from the same case text: the same toml with a stale Cd in its summary.json is run
 /// again; with the Cd this build derives it is reused.

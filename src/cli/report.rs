@@ -1,6 +1,7 @@
 //! `meadow report RUN_DIR`: redraw a finished run's figures (time series, spectra, heights along
 //! the flume: first-harmonic H1 when every run is a regular wave, zero-crossing Hrms otherwise)
-//! from its saved `case.toml` and `gauges.csv`, without re-running it. RUN_DIR may be
+//! from its saved `case.toml` and `gauges.csv`, without re-running it; for one run folder also
+//! the table of what arrived that `meadow run` ends with. RUN_DIR may be
 //! one run folder or a case report folder holding several. The window and Welch segments are
 //! those given here (a validation case's own are used by `meadow validate --replay`).
 use crate::validate::config::Analysis;
@@ -91,5 +92,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let file = d.join("heights_along_flume.png");
     figures::heights_along_flume(&ctx, &file, measure, &all, &BTreeMap::new(), &[]).map_err(fig)?;
     println!("redrew figures of {} run(s) in {}", runs.len(), d.display());
+    if d.join("gauges.csv").is_file() {
+        // One run: the table `meadow run` ends with (its own window, not --t-start).
+        match crate::validate::answer::answer(d) {
+            Ok(a) => print!("{}", a.table()),
+            Err(why) => eprintln!("what arrived: not analysed ({why})"),
+        }
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -93,5 +93,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             s.case, s.particles, s.steps, s.wall_seconds, s.particle_steps_per_second
         );
     }
+    // What arrived against what was asked for, and the figures of it (answer.json beside).
+    match crate::validate::answer::answer(&out) {
+        Ok(a) => {
+            if !args.quiet {
+                print!("{}", a.table());
+            }
+            std::fs::write(out.join("answer.json"), serde_json::to_string_pretty(&a)?)?;
+        }
+        Err(why) => eprintln!("what arrived: not analysed ({why})"),
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -255,10 +255,15 @@ pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr>
             if r.references.is_empty() {
                 continue;
             }
-            ch.draw_series(r.references.iter().map(|(x, _, (lo, hi))| {
-                let (a, b) = (lo.unwrap_or(hmin).max(hmin), hi.unwrap_or(hmax).min(hmax));
-                PathElement::new(vec![(*x, a), (*x, b)], c.mix(0.35).stroke_width(5))
-            }))?;
+            ch.draw_series(
+                r.references
+                    .iter()
+                    .filter(|(_, _, (lo, hi))| lo.is_some() || hi.is_some())
+                    .map(|(x, _, (lo, hi))| {
+                        let (a, b) = (lo.unwrap_or(hmin).max(hmin), hi.unwrap_or(hmax).min(hmax));
+                        PathElement::new(vec![(*x, a), (*x, b)], c.mix(0.35).stroke_width(5))
+                    }),
+            )?;
             ch.draw_series(
                 r.references
                     .iter()
@@ -294,8 +299,11 @@ fn height_range(panel: &HeightsPanel) -> (f64, f64) {
         return (0.0, 1e-6);
     }
     if lo > 0.4 * hi {
-        let pad = 0.15 * (hi - lo).max(0.01 * hi);
-        (lo - pad, hi + pad)
+        // At least 10 % of the largest height tall, so that a 1 % difference looks like one.
+        let mid = 0.5 * (lo + hi);
+        let half = 0.5 * (hi - lo).max(0.1 * hi);
+        let pad = 0.15 * half;
+        (mid - half - pad, mid + half + pad)
     } else {
         (0.0, hi * 1.15)
     }

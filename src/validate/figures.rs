@@ -321,15 +321,21 @@ pub fn heights_along_flume(
         _ => "each run's analysis window".to_string(),
     };
     let canopy = panels.iter().any(|p| !p.spans.is_empty());
-    let refs = panels
-        .iter()
-        .any(|p| p.runs.iter().any(|r| !r.references.is_empty()));
+    let all_refs = || {
+        panels
+            .iter()
+            .flat_map(|p| p.runs.iter().flat_map(|r| &r.references))
+    };
+    let refs = all_refs().next().is_some();
+    let bars = all_refs().any(|(_, _, (lo, hi))| lo.is_some() || hi.is_some());
     let mut title = format!("{} over {window}", measure.axis().trim_end_matches(" [m]"));
     if canopy {
         title += "; shaded: canopy";
     }
-    if refs {
+    if bars {
         title += "; crosses: the checks' references, bars: their tolerance";
+    } else if refs {
+        title += "; crosses: the target";
     }
     plot::heights_along_flume(
         path,

@@ -29,6 +29,7 @@
 //! cores), so the machine is never oversubscribed. Results do not depend on J because every run
 //! is bitwise reproducible for any thread count and the reports are written in discovery order.
 
+pub mod answer;
 pub mod assemble;
 pub mod baseline;
 pub mod check;
