@@ -168,7 +168,10 @@ pub fn draw(path: &Path, f: &Frame) -> anyhow::Result<()> {
         .y_desc("z [m]")
         .label_style((super::FONT_FAMILY, 13))
         .draw()?;
-    let d = 0.5 * f.dp;
+    // Each particle a square of 1.3 dp: the particles leave the lattice as the wave moves them,
+    // and squares of exactly dp then open one-pixel gaps between rows; the overlap closes them
+    // (neighbouring colours differ little, the field is what the figure shows).
+    let d = 0.65 * f.dp;
     chart.draw_series(v.idx.iter().map(|&i| {
         let c = if f.kind[i] == 1 {
             diverging(f.u[i] / v.umax)
