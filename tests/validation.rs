@@ -622,30 +622,24 @@ source = "1 - 1/(1 + 0.25*4)"
     }
 }
 
-/// Series + calibration: a flume whose Hrms is 0.8 × the paddle hs everywhere. One calibration
-/// iteration is then exact, so every row's second run reaches the table's Hrms; the calibrated
-/// value is written next to the runs; a shared calibration (one row) reaches the other rows;
-/// and a deliberately wrong reference makes the case fail.
-#[test]
-fn series_calibration_reaches_the_table_and_failures_propagate() {
-    let tmp = tempfile::tempdir().unwrap();
-    std::fs::create_dir_all(tmp.path().join("data")).unwrap();
+/// A series case in `root/series` over the table `root/data/t.csv` (rows A, B): a run `cal` with
+/// the per-row calibration `hs_cal` and the shared one `shared` (row B), a run `main` using both,
+/// one Hrms check against the table, then `more_checks`.
+fn series_case(root: &Path, more_checks: &str) -> PathBuf {
+    std::fs::create_dir_all(root.join("data")).unwrap();
     std::fs::write(
-        tmp.path().join("data/t.csv"),
+        root.join("data/t.csv"),
         "# test table\nid,target,scale\nA,0.05,2\nB,0.08,3\n",
     )
     .unwrap();
-    let dir = tmp.path().join("series");
+    let dir = root.join("series");
     let case = CASE
         .replace(
             "kind = \"regular\"",
             "kind = \"irregular\"\nhs = 0.1\ntp = 2.0",
         )
         .replace("height = 0.1\nperiod = 2.0\n", "");
-    write_case(
-        &dir,
-        &case,
-        r#"
+    let checks = r#"
 [series]
 table = "data/t.csv"
 key = "id"
@@ -676,6 +670,21 @@ quantity = { kind = "hrms", run = "main", at = "c" }
 reference = { column = "target" }
 tolerance = { quick = { rel = 1e-9 } }
 source = "table"
+"#;
+    write_case(&dir, &case, &format!("{checks}{more_checks}"));
+    dir
+}
+
+/// Series + calibration: a flume whose Hrms is 0.8 × the paddle hs everywhere. One calibration
+/// iteration is then exact, so every row's second run reaches the table's Hrms; the calibrated
+/// value is written next to the runs; a shared calibration (one row) reaches the other rows;
+/// and a deliberately wrong reference makes the case fail.
+#[test]
+fn series_calibration_reaches_the_table_and_failures_propagate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = series_case(
+        tmp.path(),
+        r#"
 [[checks]]
 quantity = { kind = "rms_rel_error", of = { kind = "hrms", run = "main", at = "c" }, reference = { column = "target", scale = 2.0 } }
 reference = { value = 0.5 }
@@ -754,55 +763,7 @@ fn runs_are_scheduled_across_slots_after_their_calibrations() {
     use std::sync::Mutex;
     use std::time::{Duration, Instant};
     let tmp = tempfile::tempdir().unwrap();
-    std::fs::create_dir_all(tmp.path().join("data")).unwrap();
-    std::fs::write(
-        tmp.path().join("data/t.csv"),
-        "# test table\nid,target,scale\nA,0.05,2\nB,0.08,3\n",
-    )
-    .unwrap();
-    let dir = tmp.path().join("series");
-    let case = CASE
-        .replace(
-            "kind = \"regular\"",
-            "kind = \"irregular\"\nhs = 0.1\ntp = 2.0",
-        )
-        .replace("height = 0.1\nperiod = 2.0\n", "");
-    write_case(
-        &dir,
-        &case,
-        r#"
-[series]
-table = "data/t.csv"
-key = "id"
-[[runs]]
-name = "cal"
-[runs.set]
-"wavemaker.hs" = "{target}*1.5"
-[[calibrations]]
-name = "hs_cal"
-run = "cal"
-quantity = { kind = "hrms", run = "cal", mean_over = ["a", "b"] }
-target = { column = "target" }
-initial = "{target}*1.5"
-[[calibrations]]
-name = "shared"
-run = "cal"
-row = "B"
-quantity = { kind = "hrms", run = "cal", at = "a" }
-target = { expr = "{target}*{scale}" }
-initial = 1.0
-[[runs]]
-name = "main"
-[runs.set]
-"wavemaker.hs" = "{hs_cal}"
-"wavemaker.gamma" = "{shared}"
-[[checks]]
-quantity = { kind = "hrms", run = "main", at = "c" }
-reference = { column = "target" }
-tolerance = { quick = { rel = 1e-9 } }
-source = "table"
-"#,
-    );
+    let dir = series_case(tmp.path(), "");
     let events: Mutex<Vec<(String, bool, Instant)>> = Mutex::new(Vec::new());
     let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: usize| {
         events

@@ -17,7 +17,6 @@ use super::evaluate::{regular_period, stats, target_period, Ctx};
 use super::figures::{self, Measure};
 use super::record::RunResult;
 use crate::analysis::reflection::separate_regular;
-use crate::analysis::zero_crossing::{self, Crossing};
 use crate::theory::dispersion::Dispersion;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
@@ -111,10 +110,7 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
     let mut lines = Vec::new();
     for (g, x) in &gauges {
         let (height, per) = if regular {
-            let (eta, fs) = r.record.window(g, t0, end)?;
-            let zc = zero_crossing::stats(&eta, 1.0 / fs, Crossing::Down)
-                .map_err(|e| format!("gauge {g}: {e}"))?;
-            (2.0 * ctx.harmonic(r, g, 1)?, zc.tz)
+            (2.0 * ctx.harmonic(r, g, 1)?, ctx.crossings(r, g)?.tz)
         } else {
             let (lo, hi) = ctx.band(r);
             let s = stats(&ctx.spectrum(r, g)?, Some(lo), Some(hi))?;

@@ -127,7 +127,14 @@ impl Ctx<'_> {
         Ok(self.crossings(r, gauge)?.h13)
     }
 
-    fn crossings(
+    /// Spectral Hm0 = 4√m0 of `gauge` over the analysis window and band.
+    pub fn hm0(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
+        let (lo, hi) = self.band(r);
+        stats(&self.spectrum(r, gauge)?, Some(lo), Some(hi)).map(|s| s.hm0)
+    }
+
+    /// Zero-down-crossing statistics of `gauge` over the analysis window.
+    pub fn crossings(
         &self,
         r: &RunResult,
         gauge: &str,
@@ -149,10 +156,7 @@ impl Ctx<'_> {
         let r = self.run(run, row)?;
         match h {
             Height::Hrms => self.hrms(r, gauge),
-            Height::Hm0 => {
-                let (lo, hi) = self.band(r);
-                stats(&self.spectrum(r, gauge)?, Some(lo), Some(hi)).map(|s| s.hm0)
-            }
+            Height::Hm0 => self.hm0(r, gauge),
             Height::Incident => self.incident_height(r, gauge),
         }
     }

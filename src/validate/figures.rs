@@ -158,10 +158,7 @@ impl Measure {
     fn read(self, ctx: &Ctx, r: &RunResult, gauge: &str) -> Result<f64, String> {
         match self {
             Measure::H1 => Ok(2.0 * ctx.harmonic(r, gauge, 1)?),
-            Measure::Hm0 => {
-                let (lo, hi) = ctx.band(r);
-                super::evaluate::stats(&ctx.spectrum(r, gauge)?, Some(lo), Some(hi)).map(|s| s.hm0)
-            }
+            Measure::Hm0 => ctx.hm0(r, gauge),
             Measure::Hrms => ctx.hrms(r, gauge),
             Measure::H13 => ctx.h13(r, gauge),
         }
