@@ -82,3 +82,93 @@ fn bad_case_value_names_field_value_and_range() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("wavemaker.tp") && err.contains("-1"), "{err}");
 }
+
+/// The `meadow` commands of the README's shell blocks, continuation lines joined and trailing
+/// comments dropped, each as its arguments (without `meadow`).
+fn readme_commands() -> Vec<Vec<String>> {
+    let readme = include_str!("../README.md");
+    let mut out = Vec::new();
+    let mut rest = readme;
+    while let Some(i) = rest.find("```sh\n") {
+        let block = &rest[i + "```sh\n".len()..];
+        let end = block.find("```").expect("closed shell block");
+        let joined = block[..end].replace("\\\n", " ");
+        for line in joined.lines() {
+            let words: Vec<String> = line
+                .split_whitespace()
+                .take_while(|w| !w.starts_with('#'))
+                .map(String::from)
+                .collect();
+            if words.first().map(String::as_str) == Some("meadow") {
+                out.push(words[1..].to_vec());
+            }
+        }
+        rest = &block[end + 3..];
+    }
+    out
+}
+
+/// Every `meadow` command the README shows works as shown. The quick ones are run, from a
+/// scratch folder holding copies of the repository files they read (so nothing in the
+/// repository is rewritten), and must exit 0 and print something. The long ones (a flume run,
+/// the benchmark, a validation tier) are parsed with the real command-line definition here; the
+/// paths they take are run by `resume_equals_uninterrupted_run` (run, checkpoint, resume),
+/// `quick_tier_of_every_case_passes` (validate) and CI (`.ci/run`, which runs `cargo test
+/// --release`, the README's test command). A new long command must be added to that list.
+#[test]
+fn readme_commands_run() {
+    use clap::Parser;
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let commands = readme_commands();
+    assert!(
+        commands.len() >= 15,
+        "README shows {} commands",
+        commands.len()
+    );
+    let long = ["run", "bench", "validate"];
+    let dir = tempfile::tempdir().unwrap();
+    let copy = |rel: &str| {
+        let from = repo.join(rel);
+        let to = dir.path().join(rel);
+        if from.is_file() {
+            std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+            std::fs::copy(&from, &to).unwrap();
+        } else if from.is_dir() {
+            for e in std::fs::read_dir(&from).unwrap() {
+                let e = e.unwrap();
+                if e.path().is_file() {
+                    std::fs::create_dir_all(&to).unwrap();
+                    std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+                }
+            }
+        }
+    };
+    let mut ran = 0;
+    for args in &commands {
+        let shown = format!("meadow {}", args.join(" "));
+        let sub = args.first().map(String::as_str).unwrap_or("");
+        if long.contains(&sub) {
+            let argv = std::iter::once("meadow".to_string()).chain(args.iter().cloned());
+            if let Err(e) = meadow::cli::Cli::try_parse_from(argv) {
+                panic!("README command `{shown}` does not parse: {e}");
+            }
+            continue;
+        }
+        for a in args {
+            copy(a);
+        }
+        let out = meadow()
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "README command `{shown}` failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!out.stdout.is_empty(), "`{shown}` printed nothing");
+        ran += 1;
+    }
+    assert!(ran >= 12, "only {ran} README commands were run");
+}

@@ -30,7 +30,8 @@ pub struct Args {
     /// Worker threads.
     #[arg(long, default_value_t = 2)]
     pub threads: usize,
-    /// No progress bar.
+    /// No progress bar and nothing on the terminal but warnings and errors (`answer.json`, the
+    /// gauges and the figures are written as without it; `meadow report DIR` prints the table).
     #[arg(long)]
     pub quiet: bool,
 }

@@ -204,3 +204,47 @@ fn git_state(repo_root: &Path, baseline: &Path) -> (String, bool) {
     let dirty = status.lines().any(|l| !l.ends_with(&own));
     (head.trim().to_string(), dirty)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Updating the baseline for one case leaves the other cases' entries exactly as they were
+    /// in the file: the values read back are the values written (serde_json's float_roundtrip;
+    /// without it 0.15156261252502035 came back as …037).
+    #[test]
+    fn other_cases_survive_an_update_bit_for_bit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("baseline.json");
+        let values = [0.15156261252502035, 1.4318181818181819, 0.09918693926880785, 1e-300];
+        let mut checks = BTreeMap::new();
+        for (i, v) in values.iter().enumerate() {
+            checks.insert(
+                format!("check {i}"),
+                Entry {
+                    value: Some(*v),
+                    reference: Some(v / 3.0),
+                },
+            );
+        }
+        let mut cases = BTreeMap::new();
+        cases.insert("other".to_string(), checks.clone());
+        let b = Baseline {
+            about: ABOUT.into(),
+            tier: Tier::Quick,
+            commit: "x".into(),
+            uncommitted_changes: false,
+            cases,
+        };
+        std::fs::write(&path, serde_json::to_string_pretty(&b).unwrap()).unwrap();
+        let after = update(&path, &[], dir.path()).unwrap();
+        let back = read(&path).unwrap();
+        for b in [&after, &back] {
+            for (k, e) in &checks {
+                let got = &b.cases["other"][k];
+                assert_eq!(got.value.unwrap().to_bits(), e.value.unwrap().to_bits());
+                assert_eq!(got.reference.unwrap().to_bits(), e.reference.unwrap().to_bits());
+            }
+        }
+    }
+}
