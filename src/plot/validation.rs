@@ -29,6 +29,28 @@ fn colour(i: usize) -> RGBColor {
     COLOURS[i % COLOURS.len()]
 }
 
+/// The colour of curve `i` of `n` on one panel: the ten categorical colours while they do not
+/// repeat, beyond that a sequential scale (viridis' anchor colours, interpolated) in the order
+/// the curves are listed (the case file's gauge order), so that no two curves share a colour.
+fn series_colour(i: usize, n: usize) -> RGBColor {
+    if n <= COLOURS.len() {
+        return colour(i);
+    }
+    const VIRIDIS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = i as f64 / (n - 1) as f64 * (VIRIDIS.len() - 1) as f64;
+    let k = (t.floor() as usize).min(VIRIDIS.len() - 2);
+    let w = t - k as f64;
+    let (a, b) = (VIRIDIS[k], VIRIDIS[k + 1]);
+    let mix = |p: f64, q: f64| (p + w * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 const CANOPY: RGBColor = RGBColor(120, 200, 120);
 
 /// A named curve `(x, y)`.
@@ -84,12 +106,13 @@ pub fn timeseries(path: &Path, f: &TimeseriesFigure) -> Result<(), DynErr> {
     )))?;
     for (i, c) in f.series.iter().enumerate() {
         let o = off * (2 * i) as f64;
+        let col = series_colour(i, n);
         ch.draw_series(LineSeries::new(
             c.x.iter().zip(&c.y).map(|(a, b)| (*a, b + o)),
-            colour(i),
+            col,
         ))?
         .label(c.label.clone())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(i)));
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], col));
     }
     legend(&mut ch)?;
     root.present()?;
@@ -110,7 +133,9 @@ pub struct SpectraFigure<'a> {
     pub f_max: f64,
 }
 
-/// Draw a [`SpectraFigure`].
+/// Draw a [`SpectraFigure`]: two panels on the same frequency axis, the density on a linear
+/// axis (where the energy is) above the same curves on a logarithmic one (four decades below the
+/// peak: where the tail the flume loses or the bound harmonics show).
 pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
     crate::plot::init_fonts();
     if f.curves.is_empty() {
@@ -125,10 +150,11 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
         .map(|(_, s)| *s)
         .fold(1e-12, f64::max)
         * 1.1;
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    let root = BitMapBackend::new(path, (900, 900)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut ch = ChartBuilder::on(&root)
-        .caption(f.title, (crate::plot::FONT_FAMILY, 16))
+    let root = root.titled(f.title, (crate::plot::FONT_FAMILY, 16))?;
+    let (upper, lower) = root.split_vertically(440);
+    let mut ch = ChartBuilder::on(&upper)
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(70)
@@ -142,13 +168,15 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
         [(b0, 0.0), (b1, smax)],
         RGBColor(200, 200, 200).mix(0.25).filled(),
     )))?;
+    let n = f.curves.len();
     for (i, c) in f.curves.iter().enumerate() {
+        let col = series_colour(i, n);
         ch.draw_series(LineSeries::new(
             c.x.iter().zip(&c.y).map(|(a, b)| (*a, *b)),
-            colour(i),
+            col,
         ))?
         .label(c.label.clone())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(i)));
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], col));
     }
     if let Some(t) = f.target {
         ch.draw_series(LineSeries::new(
@@ -159,6 +187,35 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
     }
     legend(&mut ch)?;
+    // The same curves on a log axis; values below its floor are drawn on the floor.
+    let lo = smax * 1e-4;
+    let mut lg = ChartBuilder::on(&lower)
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..f.f_max, (lo..smax).log_scale())?;
+    lg.configure_mesh()
+        .x_desc("f [Hz]")
+        .y_desc("S [m²/Hz] (log)")
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()?;
+    lg.draw_series(std::iter::once(Rectangle::new(
+        [(b0, lo), (b1, smax)],
+        RGBColor(200, 200, 200).mix(0.25).filled(),
+    )))?;
+    let floor = |c: &Curve| -> Vec<(f64, f64)> {
+        c.x.iter()
+            .zip(&c.y)
+            .filter(|(x, _)| **x <= f.f_max)
+            .map(|(a, b)| (*a, b.max(lo)))
+            .collect()
+    };
+    for (i, c) in f.curves.iter().enumerate() {
+        lg.draw_series(LineSeries::new(floor(c), series_colour(i, n)))?;
+    }
+    if let Some(t) = f.target {
+        lg.draw_series(LineSeries::new(floor(t), BLACK.stroke_width(2)))?;
+    }
     root.present()?;
     Ok(())
 }
