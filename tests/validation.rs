@@ -853,6 +853,10 @@ fn cli_rejects_bad_tier_and_case() {
         replay: None,
         reuse: None,
         update_baseline: false,
+        plan: None,
+        collect: None,
+        task: None,
+        threads: None,
     };
     let e = run(mk("fast", "x")).unwrap_err().to_string();
     assert!(

@@ -3,7 +3,8 @@
 //! anything runs), run them, compare with their references, write `reports/<case>/`,
 //! `reports/SUMMARY.md` and `reports/summary.json`; exit code 1 if any check or run fails. With
 //! `--update-baseline` (quick tier) the values are written to `validation/baseline_quick.json`;
-//! without it a quick-tier run says which values moved from that baseline.
+//! without it a quick-tier run says which values moved from that baseline. `--plan DIR`,
+//! `--task` and `--collect DIR` hand the runs to a cluster instead ([`validate::cluster`]).
 use crate::validate::{self, baseline, CaseConfig, CaseReport, RunFailure, Tier};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -11,6 +12,7 @@ use std::process::ExitCode;
 
 /// Arguments of `meadow validate`.
 #[derive(Debug, clap::Args)]
+#[command(after_long_help = CLUSTER_HELP)]
 pub struct Args {
     /// Tier: `quick` (coarse, short; what `cargo test` runs) or `full` (the reported results).
     #[arg(long, default_value = "quick")]
@@ -49,10 +51,57 @@ pub struct Args {
     /// with the change that moved the values and say why in the commit message.
     #[arg(long)]
     pub update_baseline: bool,
+    /// On a cluster (Slurm): do not run; write every run that can be assembled now into
+    /// `DIR/<case>/<run>/case.toml` and a job-array script `DIR/round<N>.sbatch` over the list
+    /// `DIR/round<N>.runs`, and print the script's path (nothing when every run is settled).
+    /// Runs using a calibration measured on a run not finished yet wait: plan again once the
+    /// array has ended. See below.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["replay", "reuse", "collect", "update_baseline"])]
+    pub plan: Option<PathBuf>,
+    /// Evaluate the runs made from a `--plan DIR` (as `--reuse DIR` would, running nothing) and
+    /// write the reports to `--out`; a run not finished there is a failed check saying so. Give
+    /// the same --root, --tier and --case as the plan.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["replay", "reuse"])]
+    pub collect: Option<PathBuf>,
+    /// One array task of a plan: make the run `DIR/<case>/<run>` (its planned `case.toml`) with
+    /// the solver, as `meadow validate` makes it, the case being `<root>/<case>`.
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["plan", "collect", "replay", "reuse", "update_baseline", "cases"])]
+    pub task: Option<PathBuf>,
+    /// Solver threads of each run with --task, and the `--cpus-per-task` --plan writes
+    /// (default 1).
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
+
+/// `meadow validate --help`: the cluster workflow.
+const CLUSTER_HELP: &str = "\
+On a cluster (Slurm):
+  meadow validate --plan DIR [--root R --tier T --case C]   # prints DIR/round1.sbatch
+  sbatch --wait DIR/round1.sbatch                           # one array task per run
+  meadow validate --plan DIR [same options]                 # next round, if runs wait for a
+                                                            # calibration; else prints nothing
+  meadow validate --collect DIR [same options] --out reports
+or, in one loop:
+  while s=$(meadow validate --plan DIR); [ -n \"$s\" ]; do sbatch --wait \"$s\"; done
+  meadow validate --collect DIR --out reports
+Each task runs `meadow validate --root R --task DIR/<case>/<run> --threads N`: the same solver
+entry and case text as a local run, so the collected reports hold the same values bit for bit
+(wall times aside). Edit the script's #SBATCH lines (time, partition) as the cluster needs.";
 
 /// Run `meadow validate`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.threads == Some(0) {
+        anyhow::bail!("option --threads = 0: must be >= 1");
+    }
+    if let Some(dir) = &args.task {
+        return task_step(&args, dir);
+    }
+    if args.threads.is_some() && args.plan.is_none() {
+        anyhow::bail!(
+            "option --threads: only with --plan or --task (a local validation gives each of its \
+             --jobs runs max(1, cores / jobs) threads)"
+        );
+    }
     let tier: Tier = args
         .tier
         .parse()
@@ -72,6 +121,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "option --update-baseline: the baseline holds the quick tier's rows; use it with \
              --tier quick and without a NAME:ROW selection"
         );
+    }
+    if let Some(dir) = &args.plan {
+        return plan_step(&args, tier, repo_root, &configs, rows, dir);
+    }
+    if let Some(dir) = &args.collect {
+        let plan = validate::cluster::PlanFile::read(dir)?.ok_or_else(|| {
+            anyhow::anyhow!(
+                "option --collect = {}: no {} there (not a folder written by --plan)",
+                dir.display(),
+                validate::cluster::PLAN_FILE
+            )
+        })?;
+        plan.same_selection(dir, &args.tier, &args.cases, &absolute(&args.root)?)?;
     }
     let reports = run_cases(&args, tier, repo_root, &configs, rows)?;
     validate::report::write(&args.out, &reports)?;
@@ -173,8 +235,14 @@ fn run_cases(
     let replay = move |_: &str, run: &str, base: &Path, out: &Path, _: usize| {
         replay_runner(&from, base, run, out)
     };
+    let plan = args.collect.clone().unwrap_or_default();
+    let collect = move |text: &str, run: &str, base: &Path, _: &Path, _: usize| {
+        validate::cluster::collected(&plan, base, run, text)
+    };
     let runner: validate::Runner = if args.replay.is_some() {
         &replay
+    } else if args.collect.is_some() {
+        &collect
     } else {
         &validate::solver_runner
     };
@@ -185,7 +253,7 @@ fn run_cases(
         threads: (cores / args.jobs).max(1),
         runner,
         rows,
-        reuse: args.reuse.clone(),
+        reuse: args.reuse.clone().or_else(|| args.collect.clone()),
     };
     let mut reports = Vec::new();
     for r in validate::run_all(configs, &opts, args.jobs) {
@@ -195,6 +263,150 @@ fn run_cases(
         }
     }
     Ok(reports)
+}
+
+/// A path made absolute (canonical).
+fn absolute(p: &Path) -> anyhow::Result<PathBuf> {
+    p.canonicalize()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))
+}
+
+/// `--task RUN_DIR`: one planned run through the solver; exit code 1 if it fails.
+fn task_step(args: &Args, dir: &Path) -> anyhow::Result<ExitCode> {
+    let t0 = std::time::Instant::now();
+    match validate::cluster::run_task(&args.root, dir, args.threads.unwrap_or(1))? {
+        Ok(()) => {
+            eprintln!(
+                "{}: finished in {:.0} s",
+                dir.display(),
+                t0.elapsed().as_secs_f64()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(f) => {
+            eprintln!(
+                "{}: failed: {} (written to failed.json)",
+                dir.display(),
+                f.0
+            );
+            Ok(ExitCode::from(1))
+        }
+    }
+}
+
+/// `--plan DIR`: assemble what can run now, write the round's list and script, print its path.
+fn plan_step(
+    args: &Args,
+    tier: Tier,
+    repo_root: PathBuf,
+    configs: &[CaseConfig],
+    rows: RowSelection,
+    dir: &Path,
+) -> anyhow::Result<ExitCode> {
+    use validate::cluster::{self, PlanFile};
+    std::fs::create_dir_all(dir)
+        .map_err(|e| anyhow::anyhow!("option --plan = {}: {e}", dir.display()))?;
+    let dir = absolute(dir)?;
+    let root = absolute(&args.root)?;
+    let threads = args.threads.unwrap_or(1);
+    let meadow = absolute(&std::env::current_exe()?)?;
+    let mut plan = match PlanFile::read(&dir)? {
+        Some(p) => {
+            p.same_selection(&dir, &args.tier, &args.cases, &root)?;
+            p
+        }
+        None => PlanFile {
+            tier: args.tier.clone(),
+            cases: args.cases.clone(),
+            root,
+            threads,
+            meadow: meadow.clone(),
+            rounds: 0,
+        },
+    };
+    let never = |_: &str, run: &str, _: &Path, _: &Path, _: usize| -> Result<(), RunFailure> {
+        Err(RunFailure(format!("--plan runs nothing ({run})")))
+    };
+    let opts = validate::Options {
+        tier,
+        repo_root,
+        reports: dir.clone(),
+        threads,
+        runner: &never,
+        rows,
+        reuse: Some(dir.clone()),
+    };
+    let mut ready = Vec::new();
+    let (mut finished, mut waiting, mut failed) = (0, 0, 0);
+    for cfg in configs {
+        let p = validate::driver::plan_case(cfg, &opts)?;
+        eprintln!(
+            "{}: {} run(s) finished, {} to make now, {} waiting for a calibration, {} failed",
+            p.case,
+            p.finished.len(),
+            p.ready.len(),
+            p.waiting.len(),
+            p.failed.len()
+        );
+        for (run, on) in &p.waiting {
+            eprintln!("  {run} waits for {}", on.join(", "));
+        }
+        for f in &p.failed {
+            eprintln!("  failed (the reports will say so): {f}");
+        }
+        finished += p.finished.len();
+        waiting += p.waiting.len();
+        failed += p.failed.len();
+        ready.extend(p.ready.iter().map(|r| format!("{}/{r}", p.case)));
+    }
+    let again: Vec<String> = cluster::round_runs(&dir, plan.rounds)
+        .into_iter()
+        .filter(|r| ready.contains(r))
+        .collect();
+    if !again.is_empty() {
+        eprintln!(
+            "{} run(s) of round {} did not finish (see {}), planned again: {}",
+            again.len(),
+            plan.rounds,
+            dir.join("logs").display(),
+            again.join(", ")
+        );
+    }
+    if ready.is_empty() {
+        plan.write(&dir)?;
+        eprintln!(
+            "every planned run is settled ({finished} finished, {failed} failed): \
+             meadow validate --collect {} {} --out REPORTS",
+            dir.display(),
+            plan.options()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    plan.rounds += 1;
+    plan.threads = threads;
+    plan.meadow = meadow;
+    let script = cluster::write_round(&dir, &plan, &ready, waiting)?;
+    plan.write(&dir)?;
+    eprintln!(
+        "round {}: {} run(s) to make: sbatch {}",
+        plan.rounds,
+        ready.len(),
+        script.display()
+    );
+    if waiting > 0 {
+        eprintln!(
+            "then {waiting} run(s) wait for calibrations measured in this round: once its array \
+             has ended, plan again (the same command) for the next round"
+        );
+    } else {
+        eprintln!(
+            "then: meadow validate --collect {} {} --out REPORTS",
+            dir.display(),
+            plan.options()
+        );
+    }
+    println!("{}", script.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The runner of `--replay DIR`: copy `DIR/<case>/<run>/{gauges.csv, summary.json}` into the run's

@@ -151,17 +151,7 @@ pub fn run_case_in(
     };
     std::fs::create_dir_all(&ex.out_root)?;
     let jobs = jobs(cfg, &plan);
-    let mut row_vars: Vec<Vars> = plan
-        .rows
-        .iter()
-        .map(|row| {
-            let mut vars = cfg.lookups.clone();
-            if let (Some(s), Some(k)) = (&cfg.series, row) {
-                vars.extend(s.vars(k));
-            }
-            vars
-        })
-        .collect();
+    let mut row_vars = row_vars(cfg, &plan);
     #[derive(Clone, Copy, PartialEq)]
     enum State {
         Waiting,
@@ -248,6 +238,132 @@ pub fn run_case_in(
         })
         .collect();
     Ok(ex.finish(&rows_done))
+}
+
+/// Each planned row's variables before any calibration: the lookups and the series row's columns.
+fn row_vars(cfg: &CaseConfig, plan: &Plan) -> Vec<Vars> {
+    plan.rows
+        .iter()
+        .map(|row| {
+            let mut vars = cfg.lookups.clone();
+            if let (Some(s), Some(k)) = (&cfg.series, row) {
+                vars.extend(s.vars(k));
+            }
+            vars
+        })
+        .collect()
+}
+
+/// What `meadow validate --plan DIR` found for one case ([`plan_case`]); run names in plan order.
+#[derive(Debug, Clone, Default)]
+pub struct CasePlan {
+    /// The case's name.
+    pub case: String,
+    /// Runs assembled now and not finished in DIR: their `case.toml` is written, to be made.
+    pub ready: Vec<String>,
+    /// Runs finished in DIR (exactly this case text, as `--reuse` takes them).
+    pub finished: Vec<String>,
+    /// Runs that cannot be assembled yet: each with the runs, not finished, that measure a
+    /// calibration it uses.
+    pub waiting: Vec<(String, Vec<String>)>,
+    /// Why runs or calibrations failed (a run that failed on the cluster, a calibration that
+    /// could not be measured, a run that does not assemble): `--collect` reports them as failed
+    /// checks, as a local `meadow validate` does.
+    pub failed: Vec<String>,
+}
+
+/// `--plan`: the runs of `cfg` that can be made now, in `opts.reports` (= `opts.reuse`, the plan
+/// folder). A run whose calibrations are all measured on runs finished there is assembled
+/// exactly as [`run_case_in`] assembles it (the calibrations evaluated on those runs) and is
+/// either finished there already (taken, its calibrations evaluated, as `--reuse` does), failed
+/// there (`failed.json` of the same case text, written by [`super::cluster::run_task`]), or
+/// ready: its `case.toml` is written and any outputs of an earlier attempt are removed. A run
+/// using a calibration measured on a run not finished waits for the next `--plan`.
+pub fn plan_case(cfg: &CaseConfig, opts: &Options) -> anyhow::Result<CasePlan> {
+    let mut out = CasePlan {
+        case: cfg.name.clone(),
+        ..Default::default()
+    };
+    if !cfg.has_checks(opts.tier) {
+        return Ok(out);
+    }
+    let select = opts.rows.get(&cfg.name).map(|v| v.as_slice());
+    let plan =
+        Plan::new(cfg, opts.tier, select).map_err(|e| anyhow::anyhow!("{}: {e}", cfg.name))?;
+    let mut ex = Execution {
+        cfg,
+        opts,
+        plan: &plan,
+        out_root: opts.reports.join(&cfg.name),
+        bases: BTreeMap::new(),
+        results: BTreeMap::new(),
+        shared: Vars::new(),
+        failures: Vec::new(),
+        run_seconds: BTreeMap::new(),
+    };
+    std::fs::create_dir_all(&ex.out_root)?;
+    let jobs = jobs(cfg, &plan);
+    let mut row_vars = row_vars(cfg, &plan);
+    #[derive(Clone, Copy, PartialEq)]
+    enum State {
+        Waiting,
+        Ready,
+        Settled,
+    }
+    let mut state = vec![State::Waiting; jobs.len()];
+    loop {
+        // As run_case_in: every job whose calibrations are settled, in plan order; if none is
+        // and none is ready to be made, the first waiting one (its assembly fails naming the
+        // missing variable).
+        let settled =
+            |state: &[State], j: usize| jobs[j].after.iter().all(|&k| state[k] == State::Settled);
+        let next = (0..jobs.len())
+            .find(|&j| state[j] == State::Waiting && settled(&state, j))
+            .or_else(|| {
+                (!state.contains(&State::Ready))
+                    .then(|| state.iter().position(|s| *s == State::Waiting))
+                    .flatten()
+            });
+        let Some(j) = next else { break };
+        let job = &jobs[j];
+        let rn = run_name(&job.run.name, job.row.as_deref());
+        let mut vars = row_vars[job.row_index].clone();
+        vars.extend(ex.shared.clone());
+        match ex.prepare(j, job, &vars)? {
+            Prepared::Settled => {
+                if ex.results.contains_key(&rn) {
+                    out.finished.push(rn);
+                }
+                ex.calibrate(j, job, &mut row_vars[job.row_index])?;
+                state[j] = State::Settled;
+            }
+            Prepared::Run { text, name, dir } => {
+                if let Some(why) = super::cluster::failed_run(&dir, &text) {
+                    ex.failures.push((j, format!("{name}: {why}")));
+                    state[j] = State::Settled;
+                } else {
+                    super::cluster::clear_outputs(&dir)?;
+                    out.ready.push(name);
+                    state[j] = State::Ready;
+                }
+            }
+        }
+    }
+    for (j, job) in jobs.iter().enumerate() {
+        if state[j] == State::Waiting {
+            let on = job
+                .after
+                .iter()
+                .filter(|&&k| state[k] != State::Settled)
+                .map(|&k| run_name(&jobs[k].run.name, jobs[k].row.as_deref()))
+                .collect();
+            out.waiting
+                .push((run_name(&job.run.name, job.row.as_deref()), on));
+        }
+    }
+    ex.failures.sort_by_key(|(j, _)| *j);
+    out.failed = ex.failures.into_iter().map(|(_, f)| f).collect();
+    Ok(out)
 }
 
 /// The jobs of the plan (rows in plan order, runs in the configuration's), each with the jobs

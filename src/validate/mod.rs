@@ -20,6 +20,8 @@
 //! 5. [`report`] — `SUMMARY.md` and `summary.json`; [`baseline`] — the quick tier's regression
 //!    baseline.
 //!
+//! [`cluster`]: the same runs handed to Slurm (`--plan DIR`, `--task`, `--collect DIR`).
+//!
 //! A check of the plan is always in the report: if its run failed or its value cannot be
 //! computed it is a failed check with the reason.
 //!
@@ -33,6 +35,7 @@ pub mod answer;
 pub mod assemble;
 pub mod baseline;
 pub mod check;
+pub mod cluster;
 pub mod config;
 pub mod driver;
 pub mod evaluate;
