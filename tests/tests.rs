@@ -8,6 +8,9 @@ mod analysis;
 mod checks_config;
 /// Command-line behaviour: `--help`, JSON keys, error messages for bad input.
 mod cli;
+/// `meadow validate --plan` / `--task` / `--collect` (runs handed to a cluster) against a local
+/// validation of the same case, bit for bit.
+mod cluster;
 /// The SPH flume: hydrostatics, dam break, regular waves, neighbours, reproducibility.
 mod flume;
 /// Steady nonlinear waves by the stream-function method (Fenton 1988).
