@@ -114,7 +114,12 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
         assert!(
             text.contains(&format!("#SBATCH --array=0-{}\n", runs.len() - 1))
                 && text.contains("#SBATCH --cpus-per-task=1\n")
-                && text.contains(env!("CARGO_BIN_EXE_meadow")),
+                && text.contains(&format!(
+                    "MEADOW={}\n",
+                    std::fs::canonicalize(env!("CARGO_BIN_EXE_meadow"))
+                        .unwrap()
+                        .display()
+                )),
             "{text}"
         );
         if n == 1 {
