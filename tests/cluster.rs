@@ -62,7 +62,8 @@ fn without_wall_times(dir: &Path) -> (String, String) {
 /// local `meadow validate` of the same case bit for bit: every check's value, reference, error
 /// and verdict, the calibration, every run's case text and gauge record, the figures; only the
 /// wall times differ. A collection before round 2 does not evaluate `main` silently: its checks
-/// fail saying the run was not made.
+/// fail saying the run was not made. Then: an interrupted task is planned again, a failed one is
+/// reported with its reason.
 #[test]
 fn planned_runs_collect_into_the_local_report_bitwise() {
     let tmp = tempfile::tempdir().unwrap();
@@ -198,6 +199,42 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
     eprintln!(
         "local validation {t_local:.1} s; plan, tasks and collection {:.1} s",
         t0.elapsed().as_secs_f64() - t_local
+    );
+
+    // A task that stopped half-way (no summary.json) is planned again, its outputs cleared...
+    let main = plan.join("tiny_flume/main");
+    std::fs::remove_file(main.join("summary.json")).unwrap();
+    let script = run(&mut plan_cmd(), 0);
+    assert!(script.trim().ends_with("round3.sbatch"), "{script}");
+    assert_eq!(
+        read(&plan.join("round3.runs")),
+        b"tiny_flume/main
+"
+    );
+    assert!(!main.join("gauges.csv").exists());
+    // ...one the solver failed on (failed.json, as `--task` writes it, of the same case text) is
+    // not: the plan is settled and the collection reports the solver's reason as a local run.
+    let failed = serde_json::json!({
+        "case_toml": String::from_utf8(read(&main.join("case.toml"))).unwrap(),
+        "error": "solver: (test) the particles left the flume",
+    });
+    std::fs::write(main.join("failed.json"), failed.to_string()).unwrap();
+    assert_eq!(run(&mut plan_cmd(), 0), "");
+    let failed_out = tmp.path().join("failed");
+    run(
+        meadow()
+            .args(["validate", "--root"])
+            .arg(&root)
+            .arg("--collect")
+            .arg(&plan)
+            .arg("--out")
+            .arg(&failed_out),
+        1,
+    );
+    let md = String::from_utf8(read(&failed_out.join("SUMMARY.md"))).unwrap();
+    assert!(
+        md.contains("main: solver: (test) the particles left the flume"),
+        "{md}"
     );
 }
 
