@@ -216,7 +216,12 @@ mod tests {
     fn other_cases_survive_an_update_bit_for_bit() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("baseline.json");
-        let values = [0.15156261252502035, 1.4318181818181819, 0.09918693926880785, 1e-300];
+        let values = [
+            0.15156261252502035,
+            1.4318181818181819,
+            0.09918693926880785,
+            1e-300,
+        ];
         let mut checks = BTreeMap::new();
         for (i, v) in values.iter().enumerate() {
             checks.insert(
@@ -243,7 +248,10 @@ mod tests {
             for (k, e) in &checks {
                 let got = &b.cases["other"][k];
                 assert_eq!(got.value.unwrap().to_bits(), e.value.unwrap().to_bits());
-                assert_eq!(got.reference.unwrap().to_bits(), e.reference.unwrap().to_bits());
+                assert_eq!(
+                    got.reference.unwrap().to_bits(),
+                    e.reference.unwrap().to_bits()
+                );
             }
         }
     }
