@@ -1062,6 +1062,14 @@ fn every_assembled_case_validates_under_the_solver_formats() {
 
 /// `--reuse`: a finished run whose assembled case.toml is unchanged is taken as it is (the runner
 /// is not called and the checks see the same record); a run whose case changed, or one that did
+
+/// The names in `v`, sorted.
+fn sorted(v: &[String]) -> Vec<String> {
+    let mut v = v.to_vec();
+    v.sort();
+    v
+}
+
 /// not finish (no summary.json), is run again.
 #[test]
 fn reuse_takes_finished_identical_runs_and_reruns_the_rest() {
@@ -1104,7 +1112,8 @@ source = "closed form 2a"
     let mut o = opts(tmp.path(), Tier::Quick, &runner);
     let first = validate::run_case_dir(&dir, &o).unwrap();
     assert!(first.checks[0].pass, "{:?}", first.checks[0]);
-    assert_eq!(*calls.lock().unwrap(), ["same", "changed"]);
+    // both made; independent runs may start in either order (two threads race to the slot)
+    assert_eq!(sorted(&calls.lock().unwrap()), ["changed", "same"]);
     // Same case, reuse on: `same` finished and is unchanged; `changed` never wrote summary.json.
     o.reuse = Some(tmp.path().join("reports"));
     calls.lock().unwrap().clear();
@@ -1134,7 +1143,8 @@ source = "closed form 2a"
     calls.lock().unwrap().clear();
     o.reports = tmp.path().join("reports");
     validate::run_case_dir(&dir, &o).unwrap();
-    assert_eq!(*calls.lock().unwrap(), ["same", "changed"]);
+    // both made; independent runs may start in either order (two threads race to the slot)
+    assert_eq!(sorted(&calls.lock().unwrap()), ["changed", "same"]);
 }
 
 /// The local bound wave: a record of the target's first-order waves at 4 m scaled by 0.8 (short
