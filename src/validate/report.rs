@@ -27,12 +27,15 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
     let _ = writeln!(s, "{p} of {n} checks pass.\n");
     for c in cases {
         let secs: f64 = c.run_seconds.values().sum::<f64>() + 0.0;
+        let passed = c.checks.iter().filter(|x| x.pass).count();
         let _ = writeln!(
             s,
-            "- **{}** ({} tier, {}; {} runs, {:.0} s of solver time): {}",
+            "- **{}** ({} tier, {}; **{passed} of {} checks pass**; {} runs, {:.0} s of solver \
+             time): {}",
             c.name,
             c.tier,
             c.status,
+            c.checks.len(),
             c.run_seconds.len(),
             secs,
             c.description
