@@ -1060,9 +1060,6 @@ fn every_assembled_case_validates_under_the_solver_formats() {
     assert!(errors.is_empty(), "{}", errors.join("\n"));
 }
 
-/// `--reuse`: a finished run whose assembled case.toml is unchanged is taken as it is (the runner
-/// is not called and the checks see the same record); a run whose case changed, or one that did
-
 /// The names in `v`, sorted.
 fn sorted(v: &[String]) -> Vec<String> {
     let mut v = v.to_vec();
@@ -1070,6 +1067,8 @@ fn sorted(v: &[String]) -> Vec<String> {
     v
 }
 
+/// `--reuse`: a finished run whose assembled case.toml is unchanged is taken as it is (the runner
+/// is not called and the checks see the same record); a run whose case changed, or one that did
 /// not finish (no summary.json), is run again.
 #[test]
 fn reuse_takes_finished_identical_runs_and_reruns_the_rest() {
