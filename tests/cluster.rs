@@ -92,6 +92,19 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
             .arg(&plan);
         c
     };
+    // `--collect` of the plan into `out`, expecting exit code `code`.
+    let collect = |out: &Path, code: i32| {
+        run(
+            meadow()
+                .args(["validate", "--root"])
+                .arg(&root)
+                .arg("--collect")
+                .arg(&plan)
+                .arg("--out")
+                .arg(out),
+            code,
+        )
+    };
     let mut rounds: Vec<Vec<String>> = Vec::new();
     loop {
         let script = run(&mut plan_cmd(), 0).trim().to_string();
@@ -137,19 +150,8 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
             );
         }
         if n == 1 {
-            let md = {
-                run(
-                    meadow()
-                        .args(["validate", "--root"])
-                        .arg(&root)
-                        .arg("--collect")
-                        .arg(&plan)
-                        .arg("--out")
-                        .arg(&early),
-                    1,
-                );
-                String::from_utf8(read(&early.join("SUMMARY.md"))).unwrap()
-            };
+            collect(&early, 1);
+            let md = String::from_utf8(read(&early.join("SUMMARY.md"))).unwrap();
             assert!(md.contains("main: not made"), "{md}");
         }
         rounds.push(runs);
@@ -162,16 +164,7 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
             vec!["tiny_flume/main".to_string()]
         ]
     );
-    run(
-        meadow()
-            .args(["validate", "--root"])
-            .arg(&root)
-            .arg("--collect")
-            .arg(&plan)
-            .arg("--out")
-            .arg(&collected),
-        0,
-    );
+    collect(&collected, 0);
     let (md_local, json_local) = without_wall_times(&local);
     let (md_collected, json_collected) = without_wall_times(&collected);
     assert_eq!(md_local, md_collected);

@@ -138,18 +138,7 @@ pub fn run_case_in(
     }
     let select = opts.rows.get(&cfg.name).map(|v| v.as_slice());
     let plan = Plan::new(cfg, tier, select).map_err(|e| anyhow::anyhow!("{}: {e}", cfg.name))?;
-    let mut ex = Execution {
-        cfg,
-        opts,
-        plan: &plan,
-        out_root: opts.reports.join(&cfg.name),
-        bases: BTreeMap::new(),
-        results: BTreeMap::new(),
-        shared: Vars::new(),
-        failures: Vec::new(),
-        run_seconds: BTreeMap::new(),
-    };
-    std::fs::create_dir_all(&ex.out_root)?;
+    let mut ex = Execution::new(cfg, opts, &plan)?;
     let jobs = jobs(cfg, &plan);
     let mut row_vars = row_vars(cfg, &plan);
     #[derive(Clone, Copy, PartialEq)]
@@ -290,18 +279,7 @@ pub fn plan_case(cfg: &CaseConfig, opts: &Options) -> anyhow::Result<CasePlan> {
     let select = opts.rows.get(&cfg.name).map(|v| v.as_slice());
     let plan =
         Plan::new(cfg, opts.tier, select).map_err(|e| anyhow::anyhow!("{}: {e}", cfg.name))?;
-    let mut ex = Execution {
-        cfg,
-        opts,
-        plan: &plan,
-        out_root: opts.reports.join(&cfg.name),
-        bases: BTreeMap::new(),
-        results: BTreeMap::new(),
-        shared: Vars::new(),
-        failures: Vec::new(),
-        run_seconds: BTreeMap::new(),
-    };
-    std::fs::create_dir_all(&ex.out_root)?;
+    let mut ex = Execution::new(cfg, opts, &plan)?;
     let jobs = jobs(cfg, &plan);
     let mut row_vars = row_vars(cfg, &plan);
     #[derive(Clone, Copy, PartialEq)]
@@ -407,7 +385,24 @@ fn jobs<'a>(cfg: &'a CaseConfig, plan: &Plan) -> Vec<Job<'a>> {
     out
 }
 
-impl Execution<'_> {
+impl<'a> Execution<'a> {
+    /// Nothing made yet for `plan` of `cfg`; its reports folder created.
+    fn new(cfg: &'a CaseConfig, opts: &'a Options<'a>, plan: &'a Plan) -> anyhow::Result<Self> {
+        let ex = Execution {
+            cfg,
+            opts,
+            plan,
+            out_root: opts.reports.join(&cfg.name),
+            bases: BTreeMap::new(),
+            results: BTreeMap::new(),
+            shared: Vars::new(),
+            failures: Vec::new(),
+            run_seconds: BTreeMap::new(),
+        };
+        std::fs::create_dir_all(&ex.out_root)?;
+        Ok(ex)
+    }
+
     /// Assemble one job and take it from `--reuse` if it can be; `Settled` when nothing is left
     /// to run (reused and read back, or failed and recorded).
     fn prepare(&mut self, j: usize, job: &Job, vars: &Vars) -> anyhow::Result<Prepared> {
