@@ -56,6 +56,7 @@
 //! approach to the wall). Free slip is the right wall for wave flumes at the resolutions SPH can
 //! afford: a laboratory bed's boundary layer is ~1 mm thick (√(2ν/ω) for water), far below dp,
 //! and a no-slip wall resolved by a few particles dissipates orders of magnitude more.
+use super::lanes::Real;
 use crate::case::flume::Flume;
 
 use super::particles::PISTON;
@@ -132,23 +133,49 @@ impl GhostSums {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn add(&mut self, dx: f64, dz: f64, wk: f64, f: f64, m: f64, rho: f64, u: f64, w: f64) {
+        self.add_terms(&Self::terms(dx, dz, wk, f, m, rho, u, w));
+    }
+
+    /// What fluid particle `j` adds (the arguments of [`GhostSums::add`]), in the order of
+    /// [`GhostSums::add_terms`]: `a` row by row, `b`, `vu`, `vw`. Written once for one particle
+    /// (`f64`) and for four in AVX2 lanes.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn terms<T: Real>(dx: T, dz: T, wk: T, f: T, m: T, rho: T, u: T, w: T) -> [T; 14] {
         let v = m / rho;
         let (gx, gz) = (f * dx, f * dz);
         let (vw, vgx, vgz) = (v * wk, v * gx, v * gz);
-        self.a[0][0] += vw;
-        self.a[0][1] += dx * vw;
-        self.a[0][2] += dz * vw;
-        self.a[1][0] += vgx;
-        self.a[1][1] += dx * vgx;
-        self.a[1][2] += dz * vgx;
-        self.a[2][0] += vgz;
-        self.a[2][1] += dx * vgz;
-        self.a[2][2] += dz * vgz;
-        self.b[0] += m * wk;
-        self.b[1] += m * gx;
-        self.b[2] += m * gz;
-        self.vu += vw * u;
-        self.vw += vw * w;
+        [
+            vw,
+            dx * vw,
+            dz * vw,
+            vgx,
+            dx * vgx,
+            dz * vgx,
+            vgz,
+            dx * vgz,
+            dz * vgz,
+            m * wk,
+            m * gx,
+            m * gz,
+            vw * u,
+            vw * w,
+        ]
+    }
+
+    /// Add one particle's [`GhostSums::terms`].
+    #[inline(always)]
+    pub fn add_terms(&mut self, t: &[f64; 14]) {
+        for (i, row) in self.a.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                *v += t[3 * i + k];
+            }
+        }
+        for (k, v) in self.b.iter_mut().enumerate() {
+            *v += t[9 + k];
+        }
+        self.vu += t[12];
+        self.vw += t[13];
     }
 
     /// The fluid density at the ghost node (module doc): the first-order value `ρ_g` where the

@@ -13,9 +13,14 @@
 //! Order: a receiver visits its neighbours in index order within each call of
 //! [`Pair::gather`], and the caller calls it for the columns of its cells in order (boundary then
 //! fluid group per column), so every sum is taken in a fixed order: the same bits on any number
-//! of threads.
+//! of threads. The terms are written once, generic over [`super::lanes::Real`], and evaluated
+//! for one neighbour (`f64`) or, on CPUs with AVX2, for four at once; the lanes reproduce the
+//! scalar bits, so which path ran never shows in a result.
 use super::boundary::GhostSums;
 use super::kernel::Wendland;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::F64x4;
+use super::lanes::Real;
 use super::terms;
 use crate::G;
 use std::ops::Range;
@@ -47,11 +52,41 @@ pub trait Pair {
     /// The receiver's position.
     fn at(acc: &Self::Acc) -> (f64, f64);
 
+    /// Add the candidates `j0 + k` whose bit `k` is set in `keep` (`k < 4`, in increasing `k`),
+    /// lane `k` of `dx, dz, r2` being theirs: by default [`Pair::add`] for each. A type may
+    /// evaluate its terms for the four lanes at once ([`FluidFluid`]); its sums must take the
+    /// lanes' values in the same order, so that the bits are those of the plain loop.
+    ///
+    /// # Safety
+    /// Called only from [`gather_avx2`]: the CPU has AVX2, and `j0 + 4` is at most the length of
+    /// the part's arrays.
+    #[inline(always)]
+    unsafe fn add4(
+        &self,
+        acc: &mut Self::Acc,
+        j0: usize,
+        dx: &[f64; 4],
+        dz: &[f64; 4],
+        r2: &[f64; 4],
+        keep: u32,
+    ) where
+        Self: Sized,
+    {
+        let mut keep = keep;
+        while keep != 0 {
+            let k = keep.trailing_zeros() as usize & 3;
+            keep &= keep - 1;
+            self.add(acc, j0 + k, dx[k], dz[k], r2[k]);
+        }
+    }
+
     /// Add every neighbour in the index range `range` (one column of cells of one group), in
     /// index order. With cells of the support about two thirds of the candidates lie outside
     /// it; where the CPU has AVX2 ([`gather_avx2`]) they are tested four at a time into a bit
-    /// mask, without a branch each. Either way the pairs added, their order and their
-    /// `dx, dz, r²` are bit for bit those of the plain loop ([`gather_plain`]; tested).
+    /// mask, without a branch each, and the pair terms of a block of four are evaluated in AVX2
+    /// lanes ([`Pair::add4`]). Either way the pairs added, their order and every sum are bit for
+    /// bit those of the plain loop ([`gather_plain`]; test
+    /// `avx2_gather_equals_the_plain_loop_bit_for_bit` below).
     #[inline(always)]
     fn gather(&self, acc: &mut Self::Acc, range: Range<usize>)
     where
@@ -86,7 +121,7 @@ pub fn gather_plain<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
 
 /// [`Pair::gather`] with AVX2: `dx, dz, r²` of four candidates per vector operation (the same
 /// IEEE operations as the plain loop, so the same bits), the window test as a mask, and the pair
-/// terms only for the set bits, in order.
+/// terms of the set bits through [`Pair::add4`], summed in order.
 ///
 /// # Safety
 /// The CPU must have AVX2.
@@ -119,7 +154,7 @@ pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>)
             _mm256_cmp_pd::<_CMP_GE_OQ>(vr2, vs2),
             _mm256_cmp_pd::<_CMP_LT_OQ>(vr2, vlo),
         );
-        let mut keep = !(_mm256_movemask_pd(out) as u32) & 0xf;
+        let keep = !(_mm256_movemask_pd(out) as u32) & 0xf;
         if keep == 0 {
             continue;
         }
@@ -129,15 +164,8 @@ pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>)
             _mm256_storeu_pd(dz.as_mut_ptr(), vdz);
             _mm256_storeu_pd(r2.as_mut_ptr(), vr2);
         }
-        while keep != 0 {
-            let k = keep.trailing_zeros() as usize & 3;
-            keep &= keep - 1;
-            let j = 4 * c + k;
-            // Always true; stated so that `add` indexes its arrays (all of length n) unchecked.
-            if j < n {
-                p.add(acc, j, dx[k], dz[k], r2[k]);
-            }
-        }
+        // SAFETY: the CPU has AVX2 and 4c + 4 ≤ n.
+        unsafe { p.add4(acc, 4 * c, &dx, &dz, &r2, keep) };
     }
     let done = 4 * blocks;
     gather_plain(&p, acc, done..n);
@@ -344,46 +372,205 @@ impl Pair for FluidFluid<'_> {
 
     #[inline(always)]
     fn add(&self, acc: &mut FluidAcc, j: usize, dx: f64, dz: f64, r2: f64) {
-        let (f, c) = (&self.f, &self.c);
-        let kf = c.k.f(r2.sqrt());
+        let f = &self.f;
         let (cx, cz) = if self.kgc.is_empty() {
             (dx, dz)
         } else {
             corrected(acc.ka, self.kgc[j - self.nb], dx, dz)
         };
-        let (ua, wa, ra) = (acc.ua, acc.wa, acc.ra);
-        let (ib, rb) = (f.irho[j], f.rho[j]);
-        let dot = (ua - f.u[j]) * dx + (wa - f.w[j]) * dz;
-        let dotc = (ua - f.u[j]) * cx + (wa - f.w[j]) * cz;
-        let inv = 1.0 / (r2 + c.eta2);
-        let sp = kf * terms::pressure::pair(acc.mira, acc.pa, f.pres[j], ib);
-        let sv = kf * terms::viscosity::pair(c.cv, dot, inv, ra, rb);
-        let o = &mut acc.o;
-        o.ax += sp * cx + sv * dx;
-        o.az += sp * cz + sv * dz;
-        let rh_ba = c.rhoh_per_m * dz;
-        let mut d = terms::diffusion::pair(c.km, ra, rb, ib, rh_ba, r2, inv);
-        if !self.grad.is_empty() {
+        let antuono = (!self.grad.is_empty()).then(|| {
             let (gb, ga) = (self.grad[j - self.nb], acc.ga);
             let gdot = (ga.0 + gb.0) * dx + (ga.1 + gb.1) * dz;
-            d += terms::diffusion::antuono_pair(c.km, ib, gdot);
+            terms::diffusion::antuono_pair(self.c.km, f.irho[j], gdot)
+        });
+        let b = Neighbour {
+            u: f.u[j],
+            w: f.w[j],
+            rho: f.rho[j],
+            irho: f.irho[j],
+            pres: f.pres[j],
+        };
+        let t = fluid_terms(&self.c, acc, dx, dz, r2, (cx, cz), b, antuono);
+        t.add_to(&self.c, &mut acc.o, true);
+    }
+
+    /// Without CCSPH and Antuono's term (the defaults) the four lanes' terms are evaluated at
+    /// once in AVX2 lanes ([`F64x4`]: the same IEEE operations, so the same bits per lane), then
+    /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn add4(
+        &self,
+        acc: &mut FluidAcc,
+        j0: usize,
+        dx: &[f64; 4],
+        dz: &[f64; 4],
+        r2: &[f64; 4],
+        keep: u32,
+    ) {
+        if !(self.kgc.is_empty() && self.grad.is_empty()) {
+            let mut keep = keep;
+            while keep != 0 {
+                let k = keep.trailing_zeros() as usize & 3;
+                keep &= keep - 1;
+                self.add(acc, j0 + k, dx[k], dz[k], r2[k]);
+            }
+            return;
         }
-        if c.surf {
-            o.drho += kf * terms::continuity::pair(acc.rm, ib, dotc);
-            o.ddif += kf * d;
-        } else {
-            o.drho += kf * (terms::continuity::pair(acc.rm, ib, dotc) + d);
+        let f = &self.f;
+        // SAFETY: the CPU has AVX2 and j0 + 4 ≤ the arrays' length (the caller's contract).
+        let (vdx, vdz, vr2, b) = unsafe {
+            (
+                F64x4::load(dx),
+                F64x4::load(dz),
+                F64x4::load(r2),
+                Neighbour {
+                    u: F64x4::load(&f.u[j0..]),
+                    w: F64x4::load(&f.w[j0..]),
+                    rho: F64x4::load(&f.rho[j0..]),
+                    irho: F64x4::load(&f.irho[j0..]),
+                    pres: F64x4::load(&f.pres[j0..]),
+                },
+            )
+        };
+        let t = fluid_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None);
+        add_lanes(&self.c, &mut acc.o, &t, keep, true);
+    }
+}
+
+/// Add the lanes `k` of `t` whose bit is set in `keep` to the sums, in increasing `k` (the
+/// diffusion sum only if `diffusion`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn add_lanes(c: &Consts, o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32, diffusion: bool) {
+    let lanes = FluidTerms {
+        ax: t.ax.to_array(),
+        az: t.az.to_array(),
+        drho: t.drho.to_array(),
+        ddif: t.ddif.to_array(),
+        gx: t.gx.to_array(),
+        gz: t.gz.to_array(),
+        dv: t.dv.to_array(),
+        v: t.v.to_array(),
+    };
+    let mut keep = keep;
+    while keep != 0 {
+        let k = keep.trailing_zeros() as usize & 3;
+        keep &= keep - 1;
+        FluidTerms {
+            ax: lanes.ax[k],
+            az: lanes.az[k],
+            drho: lanes.drho[k],
+            ddif: lanes.ddif[k],
+            gx: lanes.gx[k],
+            gz: lanes.gz[k],
+            dv: lanes.dv[k],
+            v: lanes.v[k],
+        }
+        .add_to(c, o, diffusion);
+    }
+}
+
+/// A neighbour's values the fluid–fluid terms read (one neighbour in `f64`, four in
+/// [`F64x4`]).
+#[derive(Clone, Copy)]
+struct Neighbour<T> {
+    u: T,
+    w: T,
+    rho: T,
+    irho: T,
+    pres: T,
+}
+
+/// What one fluid neighbour adds to each sum of [`FluidOut`] (0 for a sum that is off).
+#[derive(Clone, Copy)]
+struct FluidTerms<T> {
+    ax: T,
+    az: T,
+    drho: T,
+    ddif: T,
+    gx: T,
+    gz: T,
+    dv: T,
+    /// `|v_ab·r_ab|/(r_ab² + η²)` for the viscous time-step bound.
+    v: T,
+}
+
+impl FluidTerms<f64> {
+    /// Add to the receiver's sums (each sum's value depends only on the order in which its own
+    /// terms arrive).
+    #[inline(always)]
+    fn add_to(&self, c: &Consts, o: &mut FluidOut, diffusion: bool) {
+        o.ax += self.ax;
+        o.az += self.az;
+        o.drho += self.drho;
+        if diffusion && c.surf {
+            o.ddif += self.ddif;
         }
         if c.shift {
-            let (gx, gz, dv) = terms::shifting::pair(c.m * ib, kf, dx, dz, r2);
-            o.gcx += gx;
-            o.gcz += gz;
-            o.divr += dv;
+            o.gcx += self.gx;
+            o.gcz += self.gz;
+            o.divr += self.dv;
         }
-        let v = (dot * inv).abs();
-        if v > o.visc {
-            o.visc = v;
+        if self.v > o.visc {
+            o.visc = self.v;
         }
+    }
+}
+
+/// The terms of a fluid neighbour `b` at `r_ab = (dx, dz)`, `r2 = r²`, with the gradient
+/// direction `(cx, cz)` (`r_ab` itself without CCSPH) and Antuono's diffusion term `antuono` if
+/// on: pressure ([`terms::pressure`]) and artificial viscosity ([`terms::viscosity`]) in the
+/// acceleration, continuity ([`terms::continuity`]) and density diffusion
+/// ([`terms::diffusion`]) in the density rate (apart when the free-surface band switches the
+/// diffusion), and the shifting sums ([`terms::shifting`]) when on. Written once for `f64` and
+/// [`F64x4`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn fluid_terms<T: Real>(
+    c: &Consts,
+    acc: &FluidAcc,
+    dx: T,
+    dz: T,
+    r2: T,
+    (cx, cz): (T, T),
+    b: Neighbour<T>,
+    antuono: Option<T>,
+) -> FluidTerms<T> {
+    let s = T::splat;
+    let zero = s(0.0);
+    let kf = c.k.f(r2.sqrt());
+    let (ua, wa, ra) = (s(acc.ua), s(acc.wa), s(acc.ra));
+    let dot = (ua - b.u) * dx + (wa - b.w) * dz;
+    let dotc = (ua - b.u) * cx + (wa - b.w) * cz;
+    let inv = s(1.0) / (r2 + s(c.eta2));
+    let sp = kf * terms::pressure::pair(s(acc.mira), s(acc.pa), b.pres, b.irho);
+    let sv = kf * terms::viscosity::pair(s(c.cv), dot, inv, ra, b.rho);
+    let rh_ba = s(c.rhoh_per_m) * dz;
+    let mut d = terms::diffusion::pair(s(c.km), ra, b.rho, b.irho, rh_ba, r2, inv);
+    if let Some(e) = antuono {
+        d = d + e;
+    }
+    let cont = terms::continuity::pair(s(acc.rm), b.irho, dotc);
+    let (drho, ddif) = if c.surf {
+        (kf * cont, kf * d)
+    } else {
+        (kf * (cont + d), zero)
+    };
+    let (gx, gz, dv) = if c.shift {
+        terms::shifting::pair(s(c.m) * b.irho, kf, dx, dz, r2)
+    } else {
+        (zero, zero, zero)
+    };
+    FluidTerms {
+        ax: sp * cx + sv * dx,
+        az: sp * cz + sv * dz,
+        drho,
+        ddif,
+        gx,
+        gz,
+        dv,
+        v: (dot * inv).abs(),
     }
 }
 
@@ -436,35 +623,116 @@ impl Pair for FluidWall<'_> {
 
     #[inline(always)]
     fn add(&self, acc: &mut FluidAcc, j: usize, dx: f64, dz: f64, r2: f64) {
-        let (f, c) = (&self.f, &self.c);
-        let kf = c.k.f(r2.sqrt());
+        let f = &self.f;
         let (cx, cz) = if self.ccsph {
             corrected(acc.ka, acc.ka, dx, dz)
         } else {
             (dx, dz)
         };
-        let (ua, wa) = (acc.ua, acc.wa);
-        let (uj, wj, ib) = (f.u[j], f.w[j], f.irho[j]);
-        let dot = (ua - uj) * dx + (wa - wj) * dz;
-        let dotc = (ua - uj) * cx + (wa - wj) * cz;
-        let dotv = (ua - self.vu[j]) * dx + (wa - self.vw[j]) * dz;
-        let inv = 1.0 / (r2 + c.eta2);
-        let sp = kf * terms::pressure::pair(acc.mira, acc.pa, f.pres[j], ib);
-        let sv = kf * terms::viscosity::pair(c.cv, dotv, inv, acc.ra, f.rho[j]);
-        let o = &mut acc.o;
-        o.ax += sp * cx + sv * dx;
-        o.az += sp * cz + sv * dz;
-        o.drho += kf * terms::continuity::pair(acc.rm, ib, dotc);
-        if c.shift {
-            let (gx, gz, dv) = terms::shifting::pair(c.m * ib, kf, dx, dz, r2);
-            o.gcx += gx;
-            o.gcz += gz;
-            o.divr += dv;
+        let b = Neighbour {
+            u: f.u[j],
+            w: f.w[j],
+            rho: f.rho[j],
+            irho: f.irho[j],
+            pres: f.pres[j],
+        };
+        let t = wall_terms(
+            &self.c,
+            acc,
+            dx,
+            dz,
+            r2,
+            (cx, cz),
+            b,
+            (self.vu[j], self.vw[j]),
+        );
+        t.add_to(&self.c, &mut acc.o, false);
+    }
+
+    /// Without CCSPH (the default) the four lanes' terms at once in AVX2 lanes, summed lane by
+    /// lane as [`Pair::add`] would.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn add4(
+        &self,
+        acc: &mut FluidAcc,
+        j0: usize,
+        dx: &[f64; 4],
+        dz: &[f64; 4],
+        r2: &[f64; 4],
+        keep: u32,
+    ) {
+        if self.ccsph {
+            let mut keep = keep;
+            while keep != 0 {
+                let k = keep.trailing_zeros() as usize & 3;
+                keep &= keep - 1;
+                self.add(acc, j0 + k, dx[k], dz[k], r2[k]);
+            }
+            return;
         }
-        let v = (dot * inv).abs();
-        if v > o.visc {
-            o.visc = v;
-        }
+        let f = &self.f;
+        // SAFETY: the CPU has AVX2 and j0 + 4 ≤ the arrays' length (the caller's contract).
+        let (vdx, vdz, vr2, b, vv) = unsafe {
+            (
+                F64x4::load(dx),
+                F64x4::load(dz),
+                F64x4::load(r2),
+                Neighbour {
+                    u: F64x4::load(&f.u[j0..]),
+                    w: F64x4::load(&f.w[j0..]),
+                    rho: F64x4::load(&f.rho[j0..]),
+                    irho: F64x4::load(&f.irho[j0..]),
+                    pres: F64x4::load(&f.pres[j0..]),
+                },
+                (F64x4::load(&self.vu[j0..]), F64x4::load(&self.vw[j0..])),
+            )
+        };
+        let t = wall_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, vv);
+        add_lanes(&self.c, &mut acc.o, &t, keep, false);
+    }
+}
+
+/// The terms of a boundary neighbour `b` of a fluid particle: pressure and viscosity (seeing
+/// the wall velocity `(vu, vw)`) in the acceleration, continuity (the wall's own velocity) in
+/// the density rate, no diffusion; the shifting sums when on. Written once for `f64` and
+/// [`F64x4`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn wall_terms<T: Real>(
+    c: &Consts,
+    acc: &FluidAcc,
+    dx: T,
+    dz: T,
+    r2: T,
+    (cx, cz): (T, T),
+    b: Neighbour<T>,
+    (vu, vw): (T, T),
+) -> FluidTerms<T> {
+    let s = T::splat;
+    let zero = s(0.0);
+    let kf = c.k.f(r2.sqrt());
+    let (ua, wa) = (s(acc.ua), s(acc.wa));
+    let dot = (ua - b.u) * dx + (wa - b.w) * dz;
+    let dotc = (ua - b.u) * cx + (wa - b.w) * cz;
+    let dotv = (ua - vu) * dx + (wa - vw) * dz;
+    let inv = s(1.0) / (r2 + s(c.eta2));
+    let sp = kf * terms::pressure::pair(s(acc.mira), s(acc.pa), b.pres, b.irho);
+    let sv = kf * terms::viscosity::pair(s(c.cv), dotv, inv, s(acc.ra), b.rho);
+    let (gx, gz, dv) = if c.shift {
+        terms::shifting::pair(s(c.m) * b.irho, kf, dx, dz, r2)
+    } else {
+        (zero, zero, zero)
+    };
+    FluidTerms {
+        ax: sp * cx + sv * dx,
+        az: sp * cz + sv * dz,
+        drho: kf * terms::continuity::pair(s(acc.rm), b.irho, dotc),
+        ddif: zero,
+        gx,
+        gz,
+        dv,
+        v: (dot * inv).abs(),
     }
 }
 
@@ -625,5 +893,177 @@ impl Pair for Ghost<'_> {
             self.u[j],
             self.w[j],
         );
+    }
+
+    /// The four lanes' terms at once in AVX2 lanes ([`GhostSums::terms`] for [`F64x4`]), then
+    /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn add4(
+        &self,
+        acc: &mut GhostAcc,
+        j0: usize,
+        dx: &[f64; 4],
+        dz: &[f64; 4],
+        r2: &[f64; 4],
+        keep: u32,
+    ) {
+        // SAFETY: the CPU has AVX2 and j0 + 4 ≤ the arrays' length (the caller's contract).
+        let (vdx, vdz, vr2, rho, u, w) = unsafe {
+            (
+                F64x4::load(dx),
+                F64x4::load(dz),
+                F64x4::load(r2),
+                F64x4::load(&self.rho[j0..]),
+                F64x4::load(&self.u[j0..]),
+                F64x4::load(&self.w[j0..]),
+            )
+        };
+        let r = vr2.sqrt();
+        let (k, m) = (&self.k, F64x4::splat(self.m));
+        let t = GhostSums::terms(vdx, vdz, k.w(r), k.f(r), m, rho, u, w).map(F64x4::to_array);
+        let mut keep = keep;
+        while keep != 0 {
+            let l = keep.trailing_zeros() as usize & 3;
+            keep &= keep - 1;
+            acc.s.add_terms(&std::array::from_fn(|i| t[i][l]));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// A disordered patch of particles around the origin (spacing `dp`, jittered, a few
+    /// coincident with the receiver's position or at the support's edge) with random fields.
+    fn patch(seed: u64, n: usize, dp: f64) -> Vec<[f64; 7]> {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        (0..n)
+            .map(|i| {
+                let (x, z) = match i % 37 {
+                    0 => (0.0, 0.0),
+                    1 => (2.0 * 2.0 * dp, 0.0),
+                    _ => (rng.gen_range(-6.0..6.0) * dp, rng.gen_range(-6.0..6.0) * dp),
+                };
+                let rho = 1000.0 + rng.gen_range(-5.0..5.0);
+                let u = if i % 11 == 0 {
+                    0.0
+                } else {
+                    rng.gen_range(-0.3..0.3)
+                };
+                let w = if i % 13 == 0 {
+                    -0.0
+                } else {
+                    rng.gen_range(-0.3..0.3)
+                };
+                [x, z, u, w, rho, rng.gen_range(-50.0..3000.0), 1.0 / rho]
+            })
+            .collect()
+    }
+
+    fn columns(p: &[[f64; 7]]) -> [Vec<f64>; 7] {
+        std::array::from_fn(|k| p.iter().map(|v| v[k]).collect())
+    }
+
+    /// The sums [`gather_avx2`] gives (blocks of four through [`Pair::add4`], the fluid terms in
+    /// AVX2 lanes) are bit for bit those of [`gather_plain`], for the fluid–fluid terms with the
+    /// free-surface band and shifting on and off, the fluid–wall terms and the ghost sums; over
+    /// ranges of every length modulo four.
+    #[test]
+    fn avx2_gather_equals_the_plain_loop_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let dp = 0.02;
+            let k = Wendland::new(2.0 * std::f64::consts::SQRT_2 * dp);
+            for seed in 0..6u64 {
+                let c = columns(&patch(seed, 203, dp));
+                let f = Fields {
+                    x: &c[0],
+                    z: &c[1],
+                    u: &c[2],
+                    w: &c[3],
+                    rho: &c[4],
+                    pres: &c[5],
+                    irho: &c[6],
+                };
+                for (shift, surf) in [(false, false), (true, true), (true, false)] {
+                    let cs = Consts {
+                        k,
+                        m: 0.4,
+                        cv: 2.0 * 0.001 * 10.0 * k.h * 0.4,
+                        km: 2.0 * 0.1 * k.h * 10.0 * 0.4,
+                        eta2: 0.01 * k.h * k.h,
+                        rhoh_per_m: if surf { 1000.0 * 9.81 / 100.0 } else { 0.0 },
+                        shift,
+                        surf,
+                    };
+                    let ff = FluidFluid {
+                        f,
+                        c: cs,
+                        nb: 0,
+                        kgc: &[],
+                        grad: &[],
+                    };
+                    let fw = FluidWall {
+                        f,
+                        c: cs,
+                        vu: &c[3],
+                        vw: &c[2],
+                        ccsph: false,
+                    };
+                    let g = Ghost {
+                        x: &c[0],
+                        z: &c[1],
+                        u: &c[2],
+                        w: &c[3],
+                        rho: &c[4],
+                        k,
+                        m: 0.4,
+                    };
+                    for a in [0usize, 5, 17] {
+                        for len in 190..203 {
+                            let r = 3..len;
+                            let bits = |o: &FluidOut| {
+                                [o.ax, o.az, o.drho, o.visc, o.gcx, o.gcz, o.divr, o.ddif]
+                                    .map(f64::to_bits)
+                            };
+                            for pair in 0..2 {
+                                let mut p = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                                let mut v = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                                if pair == 0 {
+                                    gather_plain(&ff, &mut p, r.clone());
+                                    // SAFETY: the CPU has AVX2.
+                                    unsafe { gather_avx2(&ff, &mut v, r.clone()) };
+                                } else {
+                                    gather_plain(&fw, &mut p, r.clone());
+                                    // SAFETY: as above.
+                                    unsafe { gather_avx2(&fw, &mut v, r.clone()) };
+                                }
+                                assert_eq!(bits(&p.o), bits(&v.o), "seed {seed} a {a} len {len}");
+                                assert!(p.o.ax != 0.0 && p.o.drho != 0.0);
+                            }
+                            let (mut p, mut v) =
+                                (GhostAcc::new(0.001, -0.002), GhostAcc::new(0.001, -0.002));
+                            gather_plain(&g, &mut p, r.clone());
+                            // SAFETY: as above.
+                            unsafe { gather_avx2(&g, &mut v, r.clone()) };
+                            assert_eq!(format!("{:?}", p.s), format!("{:?}", v.s));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The viscous term takes the approaching part of `v_ab·r_ab` only: zero for a receding or
+    /// a resting pair (either sign of zero), the value itself when approaching.
+    #[test]
+    fn neg_part_is_the_approach() {
+        assert_eq!(Real::neg_part(-2.0f64), -2.0);
+        assert_eq!(Real::neg_part(3.0f64).to_bits(), 0.0f64.to_bits());
+        assert_eq!(Real::neg_part(-0.0f64).to_bits(), 0.0f64.to_bits());
+        assert_eq!(Real::neg_part(f64::NAN).to_bits(), 0.0f64.to_bits());
     }
 }

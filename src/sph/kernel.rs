@@ -5,6 +5,7 @@
 //!
 //! and its gradient `∇_a W_ab = r_ab F(r)`, with `F = (1/r) dW/dr = −5 α_D (1 − q/2)³ / h²`
 //! (differentiating: `dW/dq = −5 q α_D (1 − q/2)³`).
+use super::lanes::Real;
 use std::f64::consts::PI;
 
 /// Wendland C2 kernel for a fixed smoothing length.
@@ -37,21 +38,19 @@ impl Wendland {
 
     /// `W(r)`; zero beyond `2h`.
     #[inline(always)]
-    pub fn w(&self, r: f64) -> f64 {
-        let q = r / self.h;
-        if q >= 2.0 {
-            return 0.0;
-        }
-        let t = 1.0 - 0.5 * q;
+    pub fn w<T: Real>(&self, r: T) -> T {
+        let s = T::splat;
+        let q = r / s(self.h);
+        let t = s(1.0) - s(0.5) * q;
         let t2 = t * t;
-        self.alpha_d * t2 * t2 * (2.0 * q + 1.0)
+        (s(self.alpha_d) * t2 * t2 * (s(2.0) * q + s(1.0))).zero_where_at_least(q, 2.0)
     }
 
     /// `F(r) = (1/r) dW/dr` for `r < 2h` (the caller has checked the support), so that
     /// `∇_a W_ab = (x_a − x_b) F`.
     #[inline(always)]
-    pub fn f(&self, r: f64) -> f64 {
-        let t = 1.0 - r * self.inv_2h;
-        self.bgrad * t * t * t
+    pub fn f<T: Real>(&self, r: T) -> T {
+        let t = T::splat(1.0) - r * T::splat(self.inv_2h);
+        T::splat(self.bgrad) * t * t * t
     }
 }

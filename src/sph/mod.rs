@@ -28,6 +28,7 @@ pub mod gather;
 pub mod gauges;
 pub mod integrator;
 pub mod kernel;
+pub mod lanes;
 pub mod neighbours;
 pub mod particles;
 pub mod run;

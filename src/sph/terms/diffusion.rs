@@ -69,6 +69,7 @@
 //! −11.1, −12.5 %; off below 1.9 +1.9, +0.9, −0.7, −1.5, −2.2, −2.1, −3.6, −3.0 %. The T 2 s wave
 //! (H 0.06 m, 8–16 s, incident and reflected waves separated at 1–7 m): incident at the paddle
 //! −0.84 → −0.75 %, loss 0.45 → 0.29 %/m.
+use crate::sph::lanes::Real;
 
 /// The default free-surface threshold of the term: particles with a smaller divergence of
 /// position get no diffusion (see the module doc for how it was chosen).
@@ -93,7 +94,7 @@ pub fn surface_weight(divr: f64, threshold: f64, dev: f64, guard: f64) -> f64 {
 /// to `dρ_a/dt`. Arguments: `km = 2 δ h c0 m` (0 switches the term off), `inv_rb = 1/ρ_b`,
 /// `rh_ba = ρ^H_ba`, `inv = 1/(r² + η²)`.
 #[inline(always)]
-pub fn pair(km: f64, rho_a: f64, rho_b: f64, inv_rb: f64, rh_ba: f64, r2: f64, inv: f64) -> f64 {
+pub fn pair<T: Real>(km: T, rho_a: T, rho_b: T, inv_rb: T, rh_ba: T, r2: T, inv: T) -> T {
     km * ((rho_b - rho_a) - rh_ba) * (-r2) * inv * inv_rb
 }
 

@@ -50,12 +50,13 @@
 //! The velocity correction of the ALE form (Sun et al. 2017, δ⁺-SPH) is not applied, as in
 //! DualSPHysics: shifting is a pure position update, so it conserves mass exactly and leaves
 //! the momentum equation untouched.
+use crate::sph::lanes::Real;
 
 /// A neighbour's contributions `(∂C/∂x, ∂C/∂z, ∇·r)` to the sums of particle `a`: volume
 /// `V_b = m/ρ_b` (`vb`), `r_ab = (dx, dz)`, `r² = r2` and the kernel factor `F = W'(r)/r`
 /// (`∇_a W_ab = F r_ab`).
 #[inline(always)]
-pub fn pair(vb: f64, kf: f64, dx: f64, dz: f64, r2: f64) -> (f64, f64, f64) {
+pub fn pair<T: Real>(vb: T, kf: T, dx: T, dz: T, r2: T) -> (T, T, T) {
     let s = vb * kf;
     (s * dx, s * dz, -s * r2)
 }

@@ -6,13 +6,14 @@
 //!
 //! added to the momentum equation as `− Σ_b m_b Π_ab ∇_a W_ab`. The same `μ_ab` bounds the
 //! viscous time step (Monaghan & Kos 1999).
+use crate::sph::lanes::Real;
 
 /// `−m Π_ab`, which times `F r_ab` is the pair's viscous acceleration of `a`; zero for
 /// separating pairs (branch-free through `min(dot, 0)`). Arguments: `cv = 2 α c0 h m`,
 /// `dot = v_ab·r_ab`, `inv = 1/(r² + η²)`. (`−m Π = m α c0 h dot inv / ρ̄ = cv dot inv/(ρ_a+ρ_b)`.)
 #[inline(always)]
-pub fn pair(cv: f64, dot: f64, inv: f64, rho_a: f64, rho_b: f64) -> f64 {
-    cv * dot.min(0.0) * inv / (rho_a + rho_b)
+pub fn pair<T: Real>(cv: T, dot: T, inv: T, rho_a: T, rho_b: T) -> T {
+    cv * dot.neg_part() * inv / (rho_a + rho_b)
 }
 
 /// The kinematic viscosity the term acts as in 2D, `ν = α h c0 / (2(d + 2)) = α h c0 / 8`
