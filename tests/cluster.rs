@@ -37,10 +37,11 @@ fn without_wall_times(dir: &Path) -> (String, String) {
     let md = String::from_utf8(read(&dir.join("SUMMARY.md"))).unwrap();
     let md: Vec<String> = md
         .lines()
-        .map(|l| match (l.find(" runs, "), l.find(" s of solver time")) {
-            (Some(a), Some(b)) if l.starts_with("- **") && a < b => {
-                format!("{}…{}", &l[..a + 7], &l[b..])
-            }
+        .map(|l| match l.find(" s of solver time") {
+            Some(b) if l.starts_with("- **") => match l[..b].rfind(", ") {
+                Some(a) => format!("{}…{}", &l[..a + 2], &l[b..]),
+                None => l.to_string(),
+            },
             _ => l.to_string(),
         })
         .collect();

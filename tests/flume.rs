@@ -917,7 +917,7 @@ fn canopy_outline_follows_the_bed() {
 /// linear shallow-water form) the piston takes the returning wave in, and the incident height stays
 /// at the target: within 15 % of H (the flume's own loss at this resolution included) and steady
 /// to 5 % between 10–15 s and 15–20 s, while the reflected one is the wall's (Kr > 0.75).
-/// Default c0 (20 √(g h)), ≈ 6 min on 2 cores: at 10 √(g h), the validation cases' value, the
+/// Default c0 (20 √(g h)), ≈ 5 CPU-min per run (the two run side by side): at 10 √(g h), the validation cases' value, the
 /// correction stroke passes its default limit 0.2 h at 18.3 s, and with the limit at 0.1 m the
 /// absorbed incident wave reads −13.7 % (10–15 s) and −15.4 % (15–20 s), Kr 0.95–0.98 (not yet
 /// understood; no validation case uses absorption).
@@ -959,7 +959,7 @@ fn absorbing_piston_takes_in_the_returning_wave() {
             .unwrap();
         let dir = tempfile::tempdir().unwrap();
         let opts = RunOptions {
-            threads: 2,
+            threads: 1,
             progress: false,
             quiet: true,
             ..Default::default()
@@ -990,8 +990,12 @@ fn absorbing_piston_takes_in_the_returning_wave() {
             .collect::<Vec<_>>()
     };
     let h = 0.02;
-    let on = run(true);
-    let off = run(false);
+    // The two runs side by side, one thread each (runs are bitwise the same on any thread count).
+    let (on, off) = std::thread::scope(|s| {
+        let on = s.spawn(|| run(true));
+        let off = s.spawn(|| run(false));
+        (on.join().unwrap(), off.join().unwrap())
+    });
     eprintln!("absorbing: H_I, Kr = {on:?}; plain: {off:?}");
     assert!(off[1].0 > 1.5 * h, "without absorption H_I = {}", off[1].0);
     for &(hi, kr) in &on {

@@ -30,13 +30,14 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
         let passed = c.checks.iter().filter(|x| x.pass).count();
         let _ = writeln!(
             s,
-            "- **{}** ({} tier, {}; **{passed} of {} checks pass**; {} runs, {:.0} s of solver \
+            "- **{}** ({} tier, {}; **{passed} of {} checks pass**; {} run{}, {:.0} s of solver \
              time): {}",
             c.name,
             c.tier,
             c.status,
             c.checks.len(),
             c.run_seconds.len(),
+            if c.run_seconds.len() == 1 { "" } else { "s" },
             secs,
             c.description
         );
