@@ -917,10 +917,10 @@ fn canopy_outline_follows_the_bed() {
 /// linear shallow-water form) the piston takes the returning wave in, and the incident height stays
 /// at the target: within 15 % of H (the flume's own loss at this resolution included) and steady
 /// to 5 % between 10–15 s and 15–20 s, while the reflected one is the wall's (Kr > 0.75).
-/// Default c0 (20 √(g h)), ≈ 5 CPU-min per run (the two run side by side): at 10 √(g h), the validation cases' value, the
-/// correction stroke passes its default limit 0.2 h at 18.3 s, and with the limit at 0.1 m the
-/// absorbed incident wave reads −13.7 % (10–15 s) and −15.4 % (15–20 s), Kr 0.95–0.98 (not yet
-/// understood; no validation case uses absorption).
+/// Default c0 (20 √(g h)); the two runs side by side, one thread each. At 10 √(g h), the
+/// validation cases' value, the correction stroke passes its default limit 0.2 h at 18.3 s, and
+/// with the limit at 0.1 m the absorbed incident wave reads −13.7 % (10–15 s) and −15.4 %
+/// (15–20 s), Kr 0.95–0.98 (not yet understood; no validation case uses absorption).
 #[test]
 fn absorbing_piston_takes_in_the_returning_wave() {
     let run = |absorb: bool| {
