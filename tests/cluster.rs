@@ -215,16 +215,7 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
     std::fs::write(main.join("failed.json"), failed.to_string()).unwrap();
     assert_eq!(run(&mut plan_cmd(), 0), "");
     let failed_out = tmp.path().join("failed");
-    run(
-        meadow()
-            .args(["validate", "--root"])
-            .arg(&root)
-            .arg("--collect")
-            .arg(&plan)
-            .arg("--out")
-            .arg(&failed_out),
-        1,
-    );
+    collect(&failed_out, 1);
     let md = String::from_utf8(read(&failed_out.join("SUMMARY.md"))).unwrap();
     assert!(
         md.contains("main: solver: (test) the particles left the flume"),

@@ -72,12 +72,7 @@ pub trait Pair {
     ) where
         Self: Sized,
     {
-        let mut keep = keep;
-        while keep != 0 {
-            let k = keep.trailing_zeros() as usize & 3;
-            keep &= keep - 1;
-            self.add(acc, j0 + k, dx[k], dz[k], r2[k]);
-        }
+        add_each(self, acc, j0, dx, dz, r2, keep);
     }
 
     /// Add every neighbour in the index range `range` (one column of cells of one group), in
@@ -99,6 +94,35 @@ pub trait Pair {
             return;
         }
         gather_plain(self, acc, range);
+    }
+}
+
+/// The set bits `k` of a block's mask (`k < 4`), in increasing order: the order the sums take
+/// the block's neighbours in.
+#[inline(always)]
+fn set_bits(mut keep: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (keep != 0).then(|| {
+            let k = keep.trailing_zeros() as usize & 3;
+            keep &= keep - 1;
+            k
+        })
+    })
+}
+
+/// [`Pair::add`] for each set bit of a block of four ([`Pair::add4`] without lanes).
+#[inline(always)]
+fn add_each<P: Pair>(
+    p: &P,
+    acc: &mut P::Acc,
+    j0: usize,
+    dx: &[f64; 4],
+    dz: &[f64; 4],
+    r2: &[f64; 4],
+    keep: u32,
+) {
+    for k in set_bits(keep) {
+        p.add(acc, j0 + k, dx[k], dz[k], r2[k]);
     }
 }
 
@@ -202,6 +226,37 @@ impl Fields<'_> {
             rho: &self.rho[r.clone()],
             pres: &self.pres[r.clone()],
             irho: &self.irho[r],
+        }
+    }
+
+    /// Particle `j`'s values a fluid receiver's terms read.
+    #[inline(always)]
+    fn neighbour(&self, j: usize) -> Neighbour<f64> {
+        Neighbour {
+            u: self.u[j],
+            w: self.w[j],
+            rho: self.rho[j],
+            irho: self.irho[j],
+            pres: self.pres[j],
+        }
+    }
+
+    /// Particles `j0..j0 + 4`'s values, one per lane.
+    ///
+    /// # Safety
+    /// The CPU has AVX2 and `j0 + 4` is at most the arrays' length.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn neighbour4(&self, j0: usize) -> Neighbour<F64x4> {
+        // SAFETY: the caller's contract.
+        unsafe {
+            Neighbour {
+                u: F64x4::load(&self.u[j0..]),
+                w: F64x4::load(&self.w[j0..]),
+                rho: F64x4::load(&self.rho[j0..]),
+                irho: F64x4::load(&self.irho[j0..]),
+                pres: F64x4::load(&self.pres[j0..]),
+            }
         }
     }
 }
@@ -383,14 +438,17 @@ impl Pair for FluidFluid<'_> {
             let gdot = (ga.0 + gb.0) * dx + (ga.1 + gb.1) * dz;
             terms::diffusion::antuono_pair(self.c.km, f.irho[j], gdot)
         });
-        let b = Neighbour {
-            u: f.u[j],
-            w: f.w[j],
-            rho: f.rho[j],
-            irho: f.irho[j],
-            pres: f.pres[j],
-        };
-        let t = fluid_terms(&self.c, acc, dx, dz, r2, (cx, cz), b, antuono);
+        let t = pair_terms(
+            &self.c,
+            acc,
+            dx,
+            dz,
+            r2,
+            (cx, cz),
+            f.neighbour(j),
+            None,
+            antuono,
+        );
         t.add_to(&self.c, &mut acc.o, true);
     }
 
@@ -409,31 +467,19 @@ impl Pair for FluidFluid<'_> {
         keep: u32,
     ) {
         if !(self.kgc.is_empty() && self.grad.is_empty()) {
-            let mut keep = keep;
-            while keep != 0 {
-                let k = keep.trailing_zeros() as usize & 3;
-                keep &= keep - 1;
-                self.add(acc, j0 + k, dx[k], dz[k], r2[k]);
-            }
+            add_each(self, acc, j0, dx, dz, r2, keep);
             return;
         }
-        let f = &self.f;
         // SAFETY: the CPU has AVX2 and j0 + 4 ≤ the arrays' length (the caller's contract).
         let (vdx, vdz, vr2, b) = unsafe {
             (
                 F64x4::load(dx),
                 F64x4::load(dz),
                 F64x4::load(r2),
-                Neighbour {
-                    u: F64x4::load(&f.u[j0..]),
-                    w: F64x4::load(&f.w[j0..]),
-                    rho: F64x4::load(&f.rho[j0..]),
-                    irho: F64x4::load(&f.irho[j0..]),
-                    pres: F64x4::load(&f.pres[j0..]),
-                },
+                self.f.neighbour4(j0),
             )
         };
-        let t = fluid_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None);
+        let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None, None);
         add_lanes(&self.c, &mut acc.o, &t, keep, true);
     }
 }
@@ -453,10 +499,7 @@ fn add_lanes(c: &Consts, o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32, dif
         dv: t.dv.to_array(),
         v: t.v.to_array(),
     };
-    let mut keep = keep;
-    while keep != 0 {
-        let k = keep.trailing_zeros() as usize & 3;
-        keep &= keep - 1;
+    for k in set_bits(keep) {
         FluidTerms {
             ax: lanes.ax[k],
             az: lanes.az[k],
@@ -471,7 +514,7 @@ fn add_lanes(c: &Consts, o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32, dif
     }
 }
 
-/// A neighbour's values the fluid–fluid terms read (one neighbour in `f64`, four in
+/// A neighbour's values a fluid receiver's terms read (one neighbour in `f64`, four in
 /// [`F64x4`]).
 #[derive(Clone, Copy)]
 struct Neighbour<T> {
@@ -518,16 +561,18 @@ impl FluidTerms<f64> {
     }
 }
 
-/// The terms of a fluid neighbour `b` at `r_ab = (dx, dz)`, `r2 = r²`, with the gradient
-/// direction `(cx, cz)` (`r_ab` itself without CCSPH) and Antuono's diffusion term `antuono` if
-/// on: pressure ([`terms::pressure`]) and artificial viscosity ([`terms::viscosity`]) in the
-/// acceleration, continuity ([`terms::continuity`]) and density diffusion
-/// ([`terms::diffusion`]) in the density rate (apart when the free-surface band switches the
-/// diffusion), and the shifting sums ([`terms::shifting`]) when on. Written once for `f64` and
-/// [`F64x4`].
+/// The terms a neighbour `b` at `r_ab = (dx, dz)`, `r2 = r²` adds to a fluid receiver, with the
+/// gradient direction `(cx, cz)` (`r_ab` itself without CCSPH): pressure
+/// ([`terms::pressure`]) and artificial viscosity ([`terms::viscosity`]) in the acceleration,
+/// continuity ([`terms::continuity`]) in the density rate, and the shifting sums
+/// ([`terms::shifting`]) when on. A fluid neighbour (`wall = None`) adds density diffusion
+/// ([`terms::diffusion`], with Antuono's term `antuono` if on; apart when the free-surface band
+/// switches it); a boundary neighbour (`wall = Some((vu, vw))`, the velocity its viscous term
+/// sees: the wall's own, or with mDBC free slip its mirror of the fluid's) adds none. Written
+/// once for `f64` and [`F64x4`].
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn fluid_terms<T: Real>(
+fn pair_terms<T: Real>(
     c: &Consts,
     acc: &FluidAcc,
     dx: T,
@@ -535,6 +580,7 @@ fn fluid_terms<T: Real>(
     r2: T,
     (cx, cz): (T, T),
     b: Neighbour<T>,
+    wall: Option<(T, T)>,
     antuono: Option<T>,
 ) -> FluidTerms<T> {
     let s = T::splat;
@@ -543,19 +589,27 @@ fn fluid_terms<T: Real>(
     let (ua, wa, ra) = (s(acc.ua), s(acc.wa), s(acc.ra));
     let dot = (ua - b.u) * dx + (wa - b.w) * dz;
     let dotc = (ua - b.u) * cx + (wa - b.w) * cz;
+    let dotv = match wall {
+        Some((vu, vw)) => (ua - vu) * dx + (wa - vw) * dz,
+        None => dot,
+    };
     let inv = s(1.0) / (r2 + s(c.eta2));
     let sp = kf * terms::pressure::pair(s(acc.mira), s(acc.pa), b.pres, b.irho);
-    let sv = kf * terms::viscosity::pair(s(c.cv), dot, inv, ra, b.rho);
-    let rh_ba = s(c.rhoh_per_m) * dz;
-    let mut d = terms::diffusion::pair(s(c.km), ra, b.rho, b.irho, rh_ba, r2, inv);
-    if let Some(e) = antuono {
-        d = d + e;
-    }
+    let sv = kf * terms::viscosity::pair(s(c.cv), dotv, inv, ra, b.rho);
     let cont = terms::continuity::pair(s(acc.rm), b.irho, dotc);
-    let (drho, ddif) = if c.surf {
-        (kf * cont, kf * d)
+    let (drho, ddif) = if wall.is_some() {
+        (kf * cont, zero)
     } else {
-        (kf * (cont + d), zero)
+        let rh_ba = s(c.rhoh_per_m) * dz;
+        let mut d = terms::diffusion::pair(s(c.km), ra, b.rho, b.irho, rh_ba, r2, inv);
+        if let Some(e) = antuono {
+            d = d + e;
+        }
+        if c.surf {
+            (kf * cont, kf * d)
+        } else {
+            (kf * (cont + d), zero)
+        }
     };
     let (gx, gz, dv) = if c.shift {
         terms::shifting::pair(s(c.m) * b.irho, kf, dx, dz, r2)
@@ -629,23 +683,8 @@ impl Pair for FluidWall<'_> {
         } else {
             (dx, dz)
         };
-        let b = Neighbour {
-            u: f.u[j],
-            w: f.w[j],
-            rho: f.rho[j],
-            irho: f.irho[j],
-            pres: f.pres[j],
-        };
-        let t = wall_terms(
-            &self.c,
-            acc,
-            dx,
-            dz,
-            r2,
-            (cx, cz),
-            b,
-            (self.vu[j], self.vw[j]),
-        );
+        let vw = Some((self.vu[j], self.vw[j]));
+        let t = pair_terms(&self.c, acc, dx, dz, r2, (cx, cz), f.neighbour(j), vw, None);
         t.add_to(&self.c, &mut acc.o, false);
     }
 
@@ -663,76 +702,21 @@ impl Pair for FluidWall<'_> {
         keep: u32,
     ) {
         if self.ccsph {
-            let mut keep = keep;
-            while keep != 0 {
-                let k = keep.trailing_zeros() as usize & 3;
-                keep &= keep - 1;
-                self.add(acc, j0 + k, dx[k], dz[k], r2[k]);
-            }
+            add_each(self, acc, j0, dx, dz, r2, keep);
             return;
         }
-        let f = &self.f;
         // SAFETY: the CPU has AVX2 and j0 + 4 ≤ the arrays' length (the caller's contract).
         let (vdx, vdz, vr2, b, vv) = unsafe {
             (
                 F64x4::load(dx),
                 F64x4::load(dz),
                 F64x4::load(r2),
-                Neighbour {
-                    u: F64x4::load(&f.u[j0..]),
-                    w: F64x4::load(&f.w[j0..]),
-                    rho: F64x4::load(&f.rho[j0..]),
-                    irho: F64x4::load(&f.irho[j0..]),
-                    pres: F64x4::load(&f.pres[j0..]),
-                },
+                self.f.neighbour4(j0),
                 (F64x4::load(&self.vu[j0..]), F64x4::load(&self.vw[j0..])),
             )
         };
-        let t = wall_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, vv);
+        let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, Some(vv), None);
         add_lanes(&self.c, &mut acc.o, &t, keep, false);
-    }
-}
-
-/// The terms of a boundary neighbour `b` of a fluid particle: pressure and viscosity (seeing
-/// the wall velocity `(vu, vw)`) in the acceleration, continuity (the wall's own velocity) in
-/// the density rate, no diffusion; the shifting sums when on. Written once for `f64` and
-/// [`F64x4`].
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn wall_terms<T: Real>(
-    c: &Consts,
-    acc: &FluidAcc,
-    dx: T,
-    dz: T,
-    r2: T,
-    (cx, cz): (T, T),
-    b: Neighbour<T>,
-    (vu, vw): (T, T),
-) -> FluidTerms<T> {
-    let s = T::splat;
-    let zero = s(0.0);
-    let kf = c.k.f(r2.sqrt());
-    let (ua, wa) = (s(acc.ua), s(acc.wa));
-    let dot = (ua - b.u) * dx + (wa - b.w) * dz;
-    let dotc = (ua - b.u) * cx + (wa - b.w) * cz;
-    let dotv = (ua - vu) * dx + (wa - vw) * dz;
-    let inv = s(1.0) / (r2 + s(c.eta2));
-    let sp = kf * terms::pressure::pair(s(acc.mira), s(acc.pa), b.pres, b.irho);
-    let sv = kf * terms::viscosity::pair(s(c.cv), dotv, inv, s(acc.ra), b.rho);
-    let (gx, gz, dv) = if c.shift {
-        terms::shifting::pair(s(c.m) * b.irho, kf, dx, dz, r2)
-    } else {
-        (zero, zero, zero)
-    };
-    FluidTerms {
-        ax: sp * cx + sv * dx,
-        az: sp * cz + sv * dz,
-        drho: kf * terms::continuity::pair(s(acc.rm), b.irho, dotc),
-        ddif: zero,
-        gx,
-        gz,
-        dv,
-        v: (dot * inv).abs(),
     }
 }
 
@@ -922,10 +906,7 @@ impl Pair for Ghost<'_> {
         let r = vr2.sqrt();
         let (k, m) = (&self.k, F64x4::splat(self.m));
         let t = GhostSums::terms(vdx, vdz, k.w(r), k.f(r), m, rho, u, w).map(F64x4::to_array);
-        let mut keep = keep;
-        while keep != 0 {
-            let l = keep.trailing_zeros() as usize & 3;
-            keep &= keep - 1;
+        for l in set_bits(keep) {
             acc.s.add_terms(&std::array::from_fn(|i| t[i][l]));
         }
     }
