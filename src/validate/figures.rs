@@ -79,15 +79,26 @@ pub fn run_figures(ctx: &Ctx, name: &str, r: &RunResult) -> Result<(), DynErr> {
 }
 
 fn spectra(ctx: &Ctx, name: &str, r: &RunResult, gauges: &[&str]) -> Result<(), DynErr> {
-    let curves: Vec<Curve> = gauges
+    let spectra: Vec<(&str, crate::analysis::Spectrum)> = gauges
         .iter()
-        .filter_map(|g| {
-            let s = ctx.spectrum(r, g).ok()?;
-            Some(Curve {
-                label: g.to_string(),
-                x: s.f,
-                y: s.s,
-            })
+        .filter_map(|g| Some((*g, ctx.spectrum(r, g).ok()?)))
+        .collect();
+    // The segments the spectra were taken with (the analysis' segment clipped to the window,
+    // as the checks' spectra are), not the nominal one.
+    let segments = spectra.first().map_or_else(
+        || format!("{:.1} s segments", ctx.segment(r)),
+        |(_, s)| {
+            let n = s.n_segments;
+            let plural = if n == 1 { "" } else { "s" };
+            format!("{n} segment{plural} of {:.1} s", s.nperseg as f64 / s.fs)
+        },
+    );
+    let curves: Vec<Curve> = spectra
+        .into_iter()
+        .map(|(g, s)| Curve {
+            label: g.to_string(),
+            x: s.f,
+            y: s.s,
         })
         .collect();
     let tp = super::evaluate::target_period(r);
@@ -105,11 +116,9 @@ fn spectra(ctx: &Ctx, name: &str, r: &RunResult, gauges: &[&str]) -> Result<(), 
     let (t0, t1) = ctx.window(r);
     let band = ctx.band(r);
     let title = format!(
-        "{name}: Welch spectra over t = {t0:.1}–{t1:.1} s, {:.1} s segments; shaded: band \
+        "{name}: Welch spectra over t = {t0:.1}–{t1:.1} s, {segments}; shaded: band \
          {:.3}–{:.3} Hz",
-        ctx.segment(r),
-        band.0,
-        band.1
+        band.0, band.1
     );
     plot::spectra(
         &r.dir.join("spectra.png"),
