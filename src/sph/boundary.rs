@@ -115,7 +115,10 @@ fn nearest_on_polyline(poly: &[(f64, f64)], x: f64, z: f64) -> (f64, f64) {
 }
 
 /// Kernel sums over the fluid around a ghost node (accumulated by the caller, in index order).
+/// `repr(C)`: 14 `f64` in the order of [`GhostSums::terms`], which the AVX2 gather adds to four
+/// at a time.
 #[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
 pub struct GhostSums {
     /// The matrix `A` of the module doc (row-major).
     pub a: [[f64; 3]; 3],

@@ -18,9 +18,9 @@
 //! scalar bits, so which path ran never shows in a result.
 use super::boundary::GhostSums;
 use super::kernel::Wendland;
-#[cfg(target_arch = "x86_64")]
-use super::lanes::F64x4;
 use super::lanes::Real;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::{add_columns, F64x4};
 use super::terms;
 use crate::G;
 use std::ops::Range;
@@ -87,6 +87,10 @@ pub trait Pair {
     where
         Self: Sized,
     {
+        // Many receivers have no boundary particle in a column: nothing to set up.
+        if range.is_empty() {
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2.
@@ -284,8 +288,10 @@ pub struct Consts {
     pub surf: bool,
 }
 
-/// Forces on a fluid particle (acceleration, density rate, viscous dt bound).
+/// Forces on a fluid particle (acceleration, density rate, viscous dt bound). `repr(C)`: the
+/// AVX2 path adds to the sums four at a time ([`add_lanes`]) in this field order.
 #[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
 pub struct FluidOut {
     /// Horizontal acceleration [m/s²].
     pub ax: f64,
@@ -293,16 +299,16 @@ pub struct FluidOut {
     pub az: f64,
     /// Density rate [kg/m³/s].
     pub drho: f64,
-    /// `max_b |v_ab·r_ab/(r_ab² + η²)|` (Monaghan & Kos 1999).
-    pub visc: f64,
+    /// Density diffusion summed apart (only with a diffusion free-surface threshold).
+    pub ddif: f64,
     /// Concentration gradient ∂C/∂x of particle shifting (0 without shifting).
     pub gcx: f64,
     /// ∂C/∂z.
     pub gcz: f64,
     /// Divergence of position ∇·r (0 without shifting or a diffusion free-surface threshold).
     pub divr: f64,
-    /// Density diffusion summed apart (only with a diffusion free-surface threshold).
-    pub ddif: f64,
+    /// `max_b |v_ab·r_ab/(r_ab² + η²)|` (Monaghan & Kos 1999).
+    pub visc: f64,
 }
 
 /// A fluid receiver: its values and its sums.
@@ -480,37 +486,24 @@ impl Pair for FluidFluid<'_> {
             )
         };
         let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None, None);
-        add_lanes(&self.c, &mut acc.o, &t, keep, true);
+        add_lanes(&mut acc.o, &t, keep);
     }
 }
 
-/// Add the lanes `k` of `t` whose bit is set in `keep` to the sums, in increasing `k` (the
-/// diffusion sum only if `diffusion`).
+/// Add the lanes `k` of `t` whose bit is set in `keep` to the sums, in increasing `k`, as
+/// [`FluidTerms::add_to`] would for each: the sums advance four at a time ([`add_columns`]), each
+/// taking its lanes in the same order with the same operation. A sum `add_to` skips (diffusion
+/// apart, shifting) has a term of +0 here, and adding +0 changes no sum: a sum starting at +0
+/// (or −g) is never −0 in round-to-nearest.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn add_lanes(c: &Consts, o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32, diffusion: bool) {
-    let lanes = FluidTerms {
-        ax: t.ax.to_array(),
-        az: t.az.to_array(),
-        drho: t.drho.to_array(),
-        ddif: t.ddif.to_array(),
-        gx: t.gx.to_array(),
-        gz: t.gz.to_array(),
-        dv: t.dv.to_array(),
-        v: t.v.to_array(),
-    };
-    for k in set_bits(keep) {
-        FluidTerms {
-            ax: lanes.ax[k],
-            az: lanes.az[k],
-            drho: lanes.drho[k],
-            ddif: lanes.ddif[k],
-            gx: lanes.gx[k],
-            gz: lanes.gz[k],
-            dv: lanes.dv[k],
-            v: lanes.v[k],
-        }
-        .add_to(c, o, diffusion);
+fn add_lanes(o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32) {
+    let s = (o as *mut FluidOut).cast::<f64>();
+    // SAFETY: `FluidOut` is `repr(C)`, eight f64 from `ax` to `visc` in this order; a
+    // `FluidTerms<F64x4>` exists only where the CPU has AVX2.
+    unsafe {
+        let rows = [[t.ax, t.az, t.drho, t.ddif], [t.gx, t.gz, t.dv, t.v]];
+        add_columns(s, rows, None, keep, true);
     }
 }
 
@@ -716,7 +709,7 @@ impl Pair for FluidWall<'_> {
             )
         };
         let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, Some(vv), None);
-        add_lanes(&self.c, &mut acc.o, &t, keep, false);
+        add_lanes(&mut acc.o, &t, keep);
     }
 }
 
@@ -905,9 +898,18 @@ impl Pair for Ghost<'_> {
         };
         let r = vr2.sqrt();
         let (k, m) = (&self.k, F64x4::splat(self.m));
-        let t = GhostSums::terms(vdx, vdz, k.w(r), k.f(r), m, rho, u, w).map(F64x4::to_array);
-        for l in set_bits(keep) {
-            acc.s.add_terms(&std::array::from_fn(|i| t[i][l]));
+        let t = GhostSums::terms(vdx, vdz, k.w(r), k.f(r), m, rho, u, w);
+        // Summed four sums at a time, each taking the lanes in increasing order as
+        // `GhostSums::add_terms` would ([`add_columns`]).
+        let s = (&mut acc.s as *mut GhostSums).cast::<f64>();
+        // SAFETY: `GhostSums` is `repr(C)`, 14 f64 in the order of `GhostSums::terms`.
+        unsafe {
+            let rows = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+            ];
+            add_columns(s, rows, Some([t[12], t[13]]), keep, false);
         }
     }
 }
