@@ -101,6 +101,55 @@ pub trait Pair {
     }
 }
 
+/// [`Pair::gather`] over a receiver's columns of cells, in order: for each column `(rp, rq)`
+/// first `p`'s neighbours in `rp`, then `q`'s in `rq` (the boundary group and the fluid group of
+/// the column). The same pairs, order and bits as calling [`Pair::gather`] for each in turn; with
+/// AVX2 in one call ([`gather_columns_avx2`]), so that what a gather sets up (the receiver's
+/// values in registers, the constants) is set up once per receiver instead of once per range.
+#[inline(always)]
+pub fn gather_columns<P: Pair, Q: Pair<Acc = P::Acc>>(
+    p: &P,
+    q: &Q,
+    acc: &mut P::Acc,
+    cols: &[(Range<usize>, Range<usize>)],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        unsafe { gather_columns_avx2(p, q, acc, cols) };
+        return;
+    }
+    for (rp, rq) in cols {
+        p.gather(acc, rp.clone());
+        q.gather(acc, rq.clone());
+    }
+}
+
+/// [`gather_columns`] with AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn gather_columns_avx2<P: Pair, Q: Pair<Acc = P::Acc>>(
+    p: &P,
+    q: &Q,
+    acc: &mut P::Acc,
+    cols: &[(Range<usize>, Range<usize>)],
+) {
+    for (rp, rq) in cols {
+        // SAFETY: the CPU has AVX2 (the caller's contract).
+        unsafe {
+            if !rp.is_empty() {
+                gather_blocks(p, acc, rp.clone());
+            }
+            if !rq.is_empty() {
+                gather_blocks(q, acc, rq.clone());
+            }
+        }
+    }
+}
+
 /// The set bits `k` of a block's mask (`k < 4`), in increasing order: the order the sums take
 /// the block's neighbours in.
 #[inline(always)]
@@ -156,6 +205,17 @@ pub fn gather_plain<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
+    // SAFETY: the CPU has AVX2 (the caller's contract).
+    unsafe { gather_blocks(p, acc, range) }
+}
+
+/// The body of [`gather_avx2`], inlined into its AVX2 callers.
+///
+/// # Safety
+/// Only called from a function compiled with AVX2, on a CPU that has it.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn gather_blocks<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
     use std::arch::x86_64::*;
     let p = p.part(range);
     let (x, z) = p.positions();

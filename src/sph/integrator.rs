@@ -40,8 +40,8 @@
 use super::boundary::cloned_density;
 use super::eos::Tait;
 use super::gather::{
-    Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc, Pair, WallAcc,
-    WallFluid,
+    gather_columns, Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc,
+    Pair, WallAcc, WallFluid,
 };
 use super::kernel::Wendland;
 use super::neighbours::{permute_range, sort_by_cell, Grid};
@@ -534,10 +534,13 @@ impl Simulation {
             let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
             let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
             let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
-            for &(lo, hi) in &ranges[..nr] {
-                fw.gather(&mut acc, sb[lo] as usize..sb[hi + 1] as usize);
-                ff.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
-            }
+            let cols = ranges.map(|(lo, hi)| {
+                (
+                    sb[lo] as usize..sb[hi + 1] as usize,
+                    nb + sf[lo] as usize..nb + sf[hi + 1] as usize,
+                )
+            });
+            gather_columns(&fw, &ff, &mut acc, &cols[..nr]);
             let mut o = acc.o;
             if c.surf {
                 let dev = f.rho[a] - par.eos.rho0;
@@ -619,9 +622,9 @@ impl Simulation {
             let (gx, gz) = (x[b] + gdx[b], z[b] + gdz[b]);
             let mut acc = GhostAcc::new(gx, gz);
             let (ranges, nr) = grid.ranges(gx, gz);
-            for &(lo, hi) in &ranges[..nr] {
-                gp.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
-            }
+            let cols =
+                ranges.map(|(lo, hi)| (0..0, nb + sf[lo] as usize..nb + sf[hi + 1] as usize));
+            gather_columns(&gp, &gp, &mut acc, &cols[..nr]);
             let s = acc.s;
             let ax = if kind[b] == PISTON { piston_ax } else { 0.0 };
             let rg = s.ghost_density(par.dp, rho_ref);
