@@ -270,6 +270,7 @@ fn opts<'a>(tmp: &Path, runner: validate::Runner<'a>) -> Options<'a> {
         reports: tmp.join("reports"),
         threads: 1,
         runner,
+        reads_back: false,
         rows: Default::default(),
         reuse: None,
     }

@@ -172,3 +172,38 @@ fn readme_commands_run() {
     }
     assert!(ran >= 12, "only {ran} README commands were run");
 }
+
+/// `meadow validate --replay DIR` reads the runs back from DIR and says so, run by run; it does
+/// not print "started … finished in 0 s" for runs it did not make.
+#[test]
+fn replay_says_it_reads_the_runs_back() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = meadow()
+        .args([
+            "validate",
+            "--tier",
+            "quick",
+            "--case",
+            "zhu_2021_kelp5",
+            "--replay",
+            "reports/quick",
+            "--out",
+        ])
+        .arg(tmp.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{said}");
+    for run in ["bare", "veg"] {
+        assert!(
+            said.contains(&format!("zhu_2021_kelp5/{run}: read back")),
+            "{said}"
+        );
+    }
+    assert!(
+        !said.contains("started") && !said.contains("finished in"),
+        "{said}"
+    );
+    assert!(tmp.path().join("SUMMARY.md").is_file());
+}

@@ -15,6 +15,11 @@ fn meadow() -> Command {
 
 /// Run `cmd`, asserting the exit code; its stdout.
 fn run(cmd: &mut Command, code: i32) -> String {
+    run_both(cmd, code).0
+}
+
+/// [`run`], returning stdout and stderr.
+fn run_both(cmd: &mut Command, code: i32) -> (String, String) {
     let out: Output = cmd.output().expect("the command starts");
     assert_eq!(
         out.status.code(),
@@ -23,7 +28,10 @@ fn run(cmd: &mut Command, code: i32) -> String {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8(out.stdout).unwrap()
+    (
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
 }
 
 fn read(p: &Path) -> Vec<u8> {
@@ -95,7 +103,7 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
     };
     // `--collect` of the plan into `out`, expecting exit code `code`.
     let collect = |out: &Path, code: i32| {
-        run(
+        run_both(
             meadow()
                 .args(["validate", "--root"])
                 .arg(&root)
@@ -165,7 +173,18 @@ fn planned_runs_collect_into_the_local_report_bitwise() {
             vec!["tiny_flume/main".to_string()]
         ]
     );
-    collect(&collected, 0);
+    // The collection reads the runs back: it says so, and does not claim to have run them.
+    let (_, said) = collect(&collected, 0);
+    for run in ["cal", "order2", "main"] {
+        assert!(
+            said.contains(&format!("tiny_flume/{run}: reused the finished run")),
+            "{said}"
+        );
+    }
+    assert!(
+        !said.contains("started") && !said.contains("finished in"),
+        "{said}"
+    );
     let (md_local, json_local) = without_wall_times(&local);
     let (md_collected, json_collected) = without_wall_times(&collected);
     assert_eq!(md_local, md_collected);

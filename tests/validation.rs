@@ -123,6 +123,7 @@ fn opts<'a>(tmp: &Path, tier: Tier, runner: validate::Runner<'a>) -> Options<'a>
         reports: tmp.join("reports"),
         threads: 1,
         runner,
+        reads_back: false,
         rows: Default::default(),
         reuse: None,
     }
@@ -1007,6 +1008,7 @@ fn quick_tier_of_every_case_passes() {
         reports: tmp.path().join("reports"),
         threads: 1,
         runner: &validate::solver_runner,
+        reads_back: false,
         rows: Default::default(),
         reuse: None,
     };

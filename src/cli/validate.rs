@@ -252,6 +252,7 @@ fn run_cases(
         reports: args.out.clone(),
         threads: (cores / args.jobs).max(1),
         runner,
+        reads_back: args.replay.is_some() || args.collect.is_some(),
         rows,
         reuse: args.reuse.clone().or_else(|| args.collect.clone()),
     };
@@ -333,6 +334,7 @@ fn plan_step(
         reports: dir.clone(),
         threads,
         runner: &never,
+        reads_back: false,
         rows,
         reuse: Some(dir.clone()),
     };

@@ -184,11 +184,19 @@ pub fn run_case_in(
                         let label = format!("{}/{name}", cfg.name);
                         s.spawn(move || {
                             let _slot = slots.acquire((case_index, j));
-                            eprintln!("{label}: started ({} thread(s))", opts.threads);
+                            if !opts.reads_back {
+                                eprintln!("{label}: started ({} thread(s))", opts.threads);
+                            }
                             let t0 = std::time::Instant::now();
                             let r = (opts.runner)(&t, &n, case_dir, &d, opts.threads);
                             let secs = t0.elapsed().as_secs_f64();
-                            eprintln!("{label}: finished in {secs:.0} s");
+                            match (&r, opts.reads_back) {
+                                (Ok(()), true) => eprintln!("{label}: read back"),
+                                (Err(_), true) => {
+                                    eprintln!("{label}: could not be read back (see the report)")
+                                }
+                                _ => eprintln!("{label}: finished in {secs:.0} s"),
+                            }
                             let _ = tx.send((j, secs, r));
                         });
                         pending.insert(j, (text, dir, name));

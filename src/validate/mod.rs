@@ -188,6 +188,9 @@ pub struct Options<'a> {
     pub threads: usize,
     /// The runner.
     pub runner: Runner<'a>,
+    /// Whether the runner reads finished runs back instead of making them (`--replay`,
+    /// `--collect`): the progress lines then say "read back", not "started … finished in 0 s".
+    pub reads_back: bool,
     /// Series rows to run instead of the tier's, per case name (`--case NAME:ROW,ROW`); cases
     /// not in the map run their tier's rows.
     pub rows: BTreeMap<String, Vec<String>>,
