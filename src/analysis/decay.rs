@@ -25,9 +25,9 @@ use super::AnalysisError;
 /// The result of a decay fit.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DecayFit {
-    /// Reference height `H0` (at the smallest x) [m].
+    /// Reference height `H0` (at the smallest x) \[m\].
     pub h0: f64,
-    /// Position of the reference height [m].
+    /// Position of the reference height \[m\].
     pub x0: f64,
     /// Damping coefficient of `H0/H = 1 + β (x − x0)` [1/m].
     pub beta: f64,
@@ -67,7 +67,7 @@ fn through_origin(xi: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (slope, se, r2)
 }
 
-/// Fit `H0/H = 1 + β x` (and `H = H0 e^(−k x)`) to heights `h` [m] at positions `x` [m]
+/// Fit `H0/H = 1 + β x` (and `H = H0 e^(−k x)`) to heights `h` \[m\] at positions `x` \[m\]
 /// (module doc). Needs at least 2 points, finite positions, a unique smallest x and finite heights
 /// > 0.
 pub fn fit_hyperbolic(x: &[f64], h: &[f64]) -> Result<DecayFit, AnalysisError> {

@@ -2,7 +2,7 @@
 //!
 //! One file per tool, each following one stated reference (`docs/wave-theory.md` §8–§11):
 //!
-//! * [`welch`] — the Welch (1967) power spectral density, bit-for-bit the definition of
+//! * [`welch`](mod@welch) — the Welch (1967) power spectral density, bit-for-bit the definition of
 //!   `scipy.signal.welch(x, fs, window='hann', nperseg, noverlap, detrend='constant',
 //!   scaling='density', return_onesided=True)`, plus Welch's equivalent degrees of freedom;
 //! * [`moments`] — spectral moments by the rectangle rule (f = 0 excluded), Hm0, the mean periods,
@@ -38,9 +38,9 @@ pub struct AnalyseOptions {
     pub nperseg: Option<usize>,
     /// Welch overlap (default `nperseg / 2`).
     pub noverlap: Option<usize>,
-    /// Lower band limit of the moments [Hz].
+    /// Lower band limit of the moments \[Hz\].
     pub fmin: Option<f64>,
-    /// Upper band limit of the moments [Hz].
+    /// Upper band limit of the moments \[Hz\].
     pub fmax: Option<f64>,
     /// Confidence level of the Hm0 interval.
     pub confidence: f64,
@@ -74,7 +74,7 @@ pub struct RecordAnalysis {
     pub waves: ZeroCrossingStats,
 }
 
-/// Analyse one record `x` sampled at `fs` [Hz]: Welch spectrum, moments and zero crossings — what
+/// Analyse one record `x` sampled at `fs` \[Hz\]: Welch spectrum, moments and zero crossings — what
 /// `meadow analyse` prints for each column.
 pub fn analyse(x: &[f64], fs: f64, opts: &AnalyseOptions) -> Result<RecordAnalysis, AnalysisError> {
     let nperseg = match opts.nperseg {
@@ -155,11 +155,11 @@ pub enum AnalysisError {
     /// No spectral bin with f > 0 lies in the band.
     #[error("no spectral bin with f > 0 in the band [{fmin}, {fmax}] Hz (bin width {df} Hz)")]
     EmptyBand {
-        /// Lower band limit [Hz].
+        /// Lower band limit \[Hz\].
         fmin: f64,
-        /// Upper band limit [Hz].
+        /// Upper band limit \[Hz\].
         fmax: f64,
-        /// Bin width [Hz].
+        /// Bin width \[Hz\].
         df: f64,
     },
     /// The confidence level is not in (0, 1).
@@ -206,11 +206,11 @@ pub enum AnalysisError {
     NoValidBins {
         /// The gauge spacings, as written.
         spacing: String,
-        /// Band low limit [Hz].
+        /// Band low limit \[Hz\].
         fmin: f64,
-        /// Band high limit [Hz].
+        /// Band high limit \[Hz\].
         fmax: f64,
-        /// Depth [m].
+        /// Depth \[m\].
         depth: f64,
         /// Bins excluded.
         excluded: usize,
@@ -226,7 +226,7 @@ pub enum AnalysisError {
     IllConditionedArray {
         /// The positions, as written.
         positions: String,
-        /// Wavelength at the analysed frequency [m].
+        /// Wavelength at the analysed frequency \[m\].
         wavelength: f64,
         /// Condition number of the normal matrix.
         kappa: f64,

@@ -30,7 +30,7 @@ pub const DEFAULT_CONFIDENCE: f64 = 0.90;
 pub struct SpectralStats {
     /// `m−1` [m² s].
     pub m_1: f64,
-    /// `m0` [m²].
+    /// `m0` \[m²\].
     pub m0: f64,
     /// `m1` [m²/s].
     pub m1: f64,
@@ -38,32 +38,32 @@ pub struct SpectralStats {
     pub m2: f64,
     /// `m4` [m²/s⁴].
     pub m4: f64,
-    /// `4√m0` [m].
+    /// `4√m0` \[m\].
     pub hm0: f64,
-    /// Lower end of the Hm0 confidence interval [m].
+    /// Lower end of the Hm0 confidence interval \[m\].
     pub hm0_ci_low: f64,
-    /// Upper end of the Hm0 confidence interval [m].
+    /// Upper end of the Hm0 confidence interval \[m\].
     pub hm0_ci_high: f64,
-    /// Peak period of the discrete peak bin [s].
+    /// Peak period of the discrete peak bin \[s\].
     pub tp: f64,
-    /// Peak period of the three-point parabolic vertex [s] (NaN → `null` at an edge).
+    /// Peak period of the three-point parabolic vertex \[s\] (NaN → `null` at an edge).
     pub tp_parabolic: f64,
-    /// S⁴-weighted peak period (Young 1995) [s].
+    /// S⁴-weighted peak period (Young 1995) \[s\].
     pub tp_s4: f64,
-    /// `m0/m1` [s].
+    /// `m0/m1` \[s\].
     pub tm01: f64,
-    /// `√(m0/m2)` [s].
+    /// `√(m0/m2)` \[s\].
     pub tm02: f64,
-    /// `m−1/m0` (energy period) [s].
+    /// `m−1/m0` (energy period) \[s\].
     pub tm_10: f64,
 }
 
 /// The band limits, confidence and degrees of freedom used for a [`SpectralStats`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct BandInfo {
-    /// Lowest bin frequency used [Hz].
+    /// Lowest bin frequency used \[Hz\].
     pub f_lo: f64,
-    /// Highest bin frequency used [Hz].
+    /// Highest bin frequency used \[Hz\].
     pub f_hi: f64,
     /// Number of bins used.
     pub n_bins: usize,

@@ -72,21 +72,21 @@ pub fn max_condition() -> f64 {
 pub struct Reflection {
     /// Method used.
     pub method: Method,
-    /// Frequencies of the bins used [Hz].
+    /// Frequencies of the bins used \[Hz\].
     pub f: Vec<f64>,
     /// Incident spectrum at `f` [m²/Hz].
     pub s_incident: Vec<f64>,
     /// Reflected spectrum at `f` [m²/Hz].
     pub s_reflected: Vec<f64>,
-    /// Complex incident amplitudes at `f` (at the first gauge) [m].
+    /// Complex incident amplitudes at `f` (at the first gauge) \[m\].
     #[serde(skip)]
     pub z_incident: Vec<Complex64>,
-    /// Complex reflected amplitudes at `f` (at the first gauge) [m].
+    /// Complex reflected amplitudes at `f` (at the first gauge) \[m\].
     #[serde(skip)]
     pub z_reflected: Vec<Complex64>,
-    /// `4√(Σ|Z_I|²/2)` [m].
+    /// `4√(Σ|Z_I|²/2)` \[m\].
     pub hm0_incident: f64,
-    /// `4√(Σ|Z_R|²/2)` [m].
+    /// `4√(Σ|Z_R|²/2)` \[m\].
     pub hm0_reflected: f64,
     /// `Hm0,R / Hm0,I`.
     pub kr: f64,
@@ -94,7 +94,7 @@ pub struct Reflection {
     pub n_bins_used: usize,
     /// Bins in the band that the spacing rule excluded.
     pub n_bins_excluded: usize,
-    /// Bin width `1/(N dt)` [Hz].
+    /// Bin width `1/(N dt)` \[Hz\].
     pub df: f64,
 }
 
@@ -150,8 +150,8 @@ fn check_records(eta: &[&[f64]], gauges: usize) -> Result<usize, AnalysisError> 
     Ok(n)
 }
 
-/// Separate the incident and reflected waves recorded by gauges `eta[p]` at positions `x[p]` [m]
-/// (2 gauges: Goda & Suzuki; 3: Mansard & Funke), in depth `depth` [m], sampled every `dt` [s],
+/// Separate the incident and reflected waves recorded by gauges `eta[p]` at positions `x[p]` \[m\]
+/// (2 gauges: Goda & Suzuki; 3: Mansard & Funke), in depth `depth` \[m\], sampled every `dt` \[s\],
 /// over the band `[fmin, fmax]` Hz (`None` = unlimited).
 ///
 /// Errors name the value: depth ≤ 0, `dt` ≤ 0, not 2 or 3 gauges, coinciding gauges, records of
@@ -273,9 +273,9 @@ pub fn separate(
     Ok(res)
 }
 
-/// Incident and reflected complex amplitudes of a **regular** wave of period `period` [s]
-/// recorded by any number (≥ 2) of gauges at `x[p]` [m], in depth `depth` [m], sampled every
-/// `dt` [s].
+/// Incident and reflected complex amplitudes of a **regular** wave of period `period` \[s\]
+/// recorded by any number (≥ 2) of gauges at `x[p]` \[m\], in depth `depth` \[m\], sampled every
+/// `dt` \[s\].
 ///
 /// The amplitude of the fundamental at each gauge is a direct DFT at `ω = 2π/T` over the
 /// largest whole number of periods in the record, `B_p = (2/N) Σ_n η_p[n] e^{−iω n dt}` (no

@@ -20,15 +20,15 @@ use realfft::{RealFftPlanner, RealToComplex};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// A one-sided power spectral density `s` [m²/Hz] at frequencies `f` [Hz] (`f[0] = 0`, uniform
+/// A one-sided power spectral density `s` [m²/Hz] at frequencies `f` \[Hz\] (`f[0] = 0`, uniform
 /// spacing `fs/nperseg`), with the Welch parameters that produced it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Spectrum {
-    /// Bin frequencies [Hz], `f[k] = k fs/nperseg`.
+    /// Bin frequencies \[Hz\], `f[k] = k fs/nperseg`.
     pub f: Vec<f64>,
     /// One-sided PSD [unit²/Hz].
     pub s: Vec<f64>,
-    /// Sampling frequency [Hz].
+    /// Sampling frequency \[Hz\].
     pub fs: f64,
     /// Segment length.
     pub nperseg: usize,
@@ -41,7 +41,7 @@ pub struct Spectrum {
 }
 
 impl Spectrum {
-    /// Bin width `fs/nperseg` [Hz].
+    /// Bin width `fs/nperseg` \[Hz\].
     pub fn df(&self) -> f64 {
         self.fs / self.nperseg as f64
     }
@@ -157,7 +157,7 @@ impl WelchPlan {
         self.noverlap
     }
 
-    /// The Welch PSD of `x` sampled at `fs` [Hz] (see the module doc for the definition).
+    /// The Welch PSD of `x` sampled at `fs` \[Hz\] (see the module doc for the definition).
     ///
     /// Errors: `fs` not finite and positive; a non-finite sample; `nperseg` longer than `x`.
     pub fn compute(&mut self, x: &[f64], fs: f64) -> Result<Spectrum, AnalysisError> {
@@ -214,7 +214,7 @@ impl WelchPlan {
     }
 }
 
-/// The Welch PSD of `x` sampled at `fs` [Hz] with Hann segments of `nperseg` samples overlapping by
+/// The Welch PSD of `x` sampled at `fs` \[Hz\] with Hann segments of `nperseg` samples overlapping by
 /// `noverlap` (one-off convenience; plan a [`WelchPlan`] to analyse many records).
 pub fn welch(
     x: &[f64],

@@ -29,9 +29,9 @@ pub enum Crossing {
 pub struct Wave {
     /// Time of the crossing that starts the wave [s from the first sample].
     pub t_start: f64,
-    /// Height `max − min` [m].
+    /// Height `max − min` \[m\].
     pub height: f64,
-    /// Period [s].
+    /// Period \[s\].
     pub period: f64,
 }
 
@@ -40,17 +40,17 @@ pub struct Wave {
 pub struct ZeroCrossingStats {
     /// Number of complete waves.
     pub n_waves: usize,
-    /// Mean height of the highest third [m].
+    /// Mean height of the highest third \[m\].
     pub h13: f64,
-    /// Mean height of the highest tenth [m].
+    /// Mean height of the highest tenth \[m\].
     pub h110: f64,
-    /// Root-mean-square height [m].
+    /// Root-mean-square height \[m\].
     pub hrms: f64,
-    /// Largest height [m].
+    /// Largest height \[m\].
     pub hmax: f64,
-    /// Mean zero-crossing period [s].
+    /// Mean zero-crossing period \[s\].
     pub tz: f64,
-    /// Mean period of the highest third [s].
+    /// Mean period of the highest third \[s\].
     pub t13: f64,
 }
 

@@ -27,9 +27,9 @@ pub struct BeachFile {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DampingFile {
-    /// Start of the zone [m].
+    /// Start of the zone \[m\].
     pub x_start: f64,
-    /// End of the zone [m] (default: the flume length).
+    /// End of the zone \[m\] (default: the flume length).
     #[serde(default)]
     pub x_end: Option<f64>,
     /// Maximum reduction rate β [1/s] of Altomare et al. (2017) (default 10, as DualSPHysics'
@@ -42,11 +42,11 @@ pub struct DampingFile {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlumeFile {
-    /// Flume length from the paddle's mean position to the end wall [m].
+    /// Flume length from the paddle's mean position to the end wall \[m\].
     pub length: f64,
-    /// Still-water depth at the paddle [m].
+    /// Still-water depth at the paddle \[m\].
     pub depth: f64,
-    /// Height of the side walls (paddle and end wall) above the bed [m] (default 1.5 × depth).
+    /// Height of the side walls (paddle and end wall) above the bed \[m\] (default 1.5 × depth).
     #[serde(default)]
     pub wall_height: Option<f64>,
     /// Beach slopes (piecewise-linear bed), in increasing `x_start`.
@@ -64,9 +64,9 @@ pub struct FlumeFile {
 /// The Altomare et al. (2017) damping zone, validated.
 #[derive(Debug, Clone, Serialize)]
 pub struct Damping {
-    /// Start [m].
+    /// Start \[m\].
     pub x_start: f64,
-    /// End [m].
+    /// End \[m\].
     pub x_end: f64,
     /// β [1/s].
     pub coefficient: f64,
@@ -75,11 +75,11 @@ pub struct Damping {
 /// Validated flume geometry.
 #[derive(Debug, Clone, Serialize)]
 pub struct Flume {
-    /// Flume length [m].
+    /// Flume length \[m\].
     pub length: f64,
-    /// Still-water depth at the paddle [m].
+    /// Still-water depth at the paddle \[m\].
     pub depth: f64,
-    /// Wall height above the bed at the paddle [m].
+    /// Wall height above the bed at the paddle \[m\].
     pub wall_height: f64,
     /// Bed vertices `(x, z)`, increasing in x; the bed is flat at `z = bed[0].1` before the first
     /// and at the last value after the last. Always starts with `(0, 0)`.
@@ -89,7 +89,7 @@ pub struct Flume {
 }
 
 impl Flume {
-    /// Bed height `z_b(x)` [m] (linear interpolation of the vertices, flat beyond them).
+    /// Bed height `z_b(x)` \[m\] (linear interpolation of the vertices, flat beyond them).
     pub fn bed_z(&self, x: f64) -> f64 {
         let b = &self.bed;
         if x <= b[0].0 {
@@ -104,7 +104,7 @@ impl Flume {
         b[b.len() - 1].1
     }
 
-    /// Local still-water depth `depth − z_b(x)` [m] (≤ 0 on a dry beach).
+    /// Local still-water depth `depth − z_b(x)` \[m\] (≤ 0 on a dry beach).
     pub fn local_depth(&self, x: f64) -> f64 {
         self.depth - self.bed_z(x)
     }
@@ -244,7 +244,7 @@ impl DampingFile {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticlesFile {
-    /// Initial particle spacing [m] (default depth / 20).
+    /// Initial particle spacing \[m\] (default depth / 20).
     pub dp: Option<f64>,
     /// Layers of boundary particles in bed, walls and piston (default: enough to fill the
     /// kernel support 2h, [`Numerics::default_boundary_layers`]).
@@ -254,7 +254,7 @@ pub struct ParticlesFile {
 /// Validated particle resolution.
 #[derive(Debug, Clone, Serialize)]
 pub struct Particles {
-    /// Initial particle spacing [m].
+    /// Initial particle spacing \[m\].
     pub dp: f64,
     /// Boundary layers.
     pub boundary_layers: usize,
@@ -544,26 +544,26 @@ impl NumericsFile {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputFile {
-    /// Gauge sampling interval [s] (default 0.02).
+    /// Gauge sampling interval \[s\] (default 0.02).
     pub gauge_interval: Option<f64>,
-    /// VTU snapshot interval [s] (none if absent).
+    /// VTU snapshot interval \[s\] (none if absent).
     pub vtu_interval: Option<f64>,
-    /// PNG snapshot interval [s] (none if absent).
+    /// PNG snapshot interval \[s\] (none if absent).
     pub png_interval: Option<f64>,
-    /// PNG snapshots show only `x0 ≤ x ≤ x1` [m] (default: the whole flume).
+    /// PNG snapshots show only `x0 ≤ x ≤ x1` \[m\] (default: the whole flume).
     pub png_x: Option<[f64; 2]>,
 }
 
 /// Validated outputs.
 #[derive(Debug, Clone, Serialize)]
 pub struct Output {
-    /// Gauge sampling interval [s].
+    /// Gauge sampling interval \[s\].
     pub gauge_interval: f64,
-    /// VTU interval [s].
+    /// VTU interval \[s\].
     pub vtu_interval: Option<f64>,
-    /// PNG interval [s].
+    /// PNG interval \[s\].
     pub png_interval: Option<f64>,
-    /// PNG x range [m].
+    /// PNG x range \[m\].
     pub png_x: Option<(f64, f64)>,
 }
 
@@ -603,14 +603,14 @@ impl OutputFile {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunFile {
-    /// Simulated duration [s] (default 10).
+    /// Simulated duration \[s\] (default 10).
     pub duration: Option<f64>,
 }
 
 /// Validated run control.
 #[derive(Debug, Clone, Serialize)]
 pub struct Run {
-    /// Simulated duration [s].
+    /// Simulated duration \[s\].
     pub duration: f64,
 }
 

@@ -6,11 +6,11 @@ use serde::Deserialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GaugeKind {
-    /// Free-surface elevation above still water at x [m], DualSPHysics' SWL method (the
+    /// Free-surface elevation above still water at x \[m\], DualSPHysics' SWL method (the
     /// half-mass level of the kernel-summed mass; `crate::sph::gauges`). It reads a flowing
     /// wave a few per cent above the particles' mass column.
     Elevation,
-    /// Free-surface elevation above still water at x [m] from the particles' mass column (their
+    /// Free-surface elevation above still water at x \[m\] from the particles' mass column (their
     /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`).
     Column,
     /// Horizontal and vertical velocity at (x, z) [m/s].
@@ -39,10 +39,10 @@ fn default_kind() -> GaugeKind {
 pub struct GaugeFile {
     /// Column name in `gauges.csv`.
     pub name: String,
-    /// Distance from the paddle's mean position [m] (not for `drag_power`).
+    /// Distance from the paddle's mean position \[m\] (not for `drag_power`).
     #[serde(default)]
     pub x: Option<f64>,
-    /// Height above the still-water level for velocity probes [m] (negative below SWL).
+    /// Height above the still-water level for velocity probes \[m\] (negative below SWL).
     #[serde(default)]
     pub z: Option<f64>,
     /// `elevation` (default; DualSPHysics' SWL method), `column` (mass column), `velocity` or
@@ -59,9 +59,9 @@ pub struct GaugeFile {
 pub struct Gauge {
     /// Column name.
     pub name: String,
-    /// Position along the flume [m].
+    /// Position along the flume \[m\].
     pub x: f64,
-    /// Height relative to SWL for velocity probes [m].
+    /// Height relative to SWL for velocity probes \[m\].
     pub z: f64,
     /// Kind.
     pub kind: GaugeKind,

@@ -33,7 +33,7 @@ pub const MCCOWAN: f64 = 0.78;
 pub const MIN_WAVELENGTH_DP: f64 = 25.0;
 
 /// The largest height a wave of period `period` can have in depth `depth` (the smaller of the
-/// Miche and McCowan limits) [m].
+/// Miche and McCowan limits) \[m\].
 pub fn breaking_height(period: f64, depth: f64) -> f64 {
     let k = wavenumber(2.0 * PI / period, depth);
     let miche = MICHE * (k * depth).tanh() * 2.0 * PI / k;

@@ -45,9 +45,9 @@ pub const CM_MAX: f64 = 10.0;
 /// The incident waves a relation is evaluated from (built by the caller from the wavemaker).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IncidentWaves {
-    /// The height the relations take: Hrms for irregular waves (Hm0/√2), H for regular waves [m].
+    /// The height the relations take: Hrms for irregular waves (Hm0/√2), H for regular waves \[m\].
     pub height_rms: f64,
-    /// Representative period: T for regular waves, Tp for spectra [s].
+    /// Representative period: T for regular waves, Tp for spectra \[s\].
     pub period: f64,
 }
 
@@ -81,7 +81,7 @@ pub enum CdFile {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(untagged)]
 pub enum EffectiveHeightFile {
-    /// A given effective height [m].
+    /// A given effective height \[m\].
     Value(f64),
     /// `"luhar-nepf"`: the Luhar & Nepf scaling ([`luhar_nepf_effective_height`]).
     Relation(String),
@@ -91,13 +91,13 @@ pub enum EffectiveHeightFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LayerFile {
-    /// Lower end above the local bed [m].
+    /// Lower end above the local bed \[m\].
     pub z_min: f64,
-    /// Upper end above the local bed [m].
+    /// Upper end above the local bed \[m\].
     pub z_max: f64,
     /// Stems per m².
     pub n: f64,
-    /// Frontal width [m].
+    /// Frontal width \[m\].
     pub b: f64,
     /// Drag coefficient or relation.
     pub cd: CdFile,
@@ -109,18 +109,18 @@ pub struct LayerFile {
 pub struct PatchFile {
     /// Start of the patch [m from the paddle's mean position].
     pub x_start: f64,
-    /// End of the patch [m].
+    /// End of the patch \[m\].
     pub x_end: f64,
-    /// Canopy (rest) height above the local bed [m]; optional with `layers` (then ≥ their tops).
+    /// Canopy (rest) height above the local bed \[m\]; optional with `layers` (then ≥ their tops).
     #[serde(default)]
     pub height: Option<f64>,
-    /// Effective height [m] or `"luhar-nepf"` for flexible plants.
+    /// Effective height \[m\] or `"luhar-nepf"` for flexible plants.
     #[serde(default)]
     pub effective_height: Option<EffectiveHeightFile>,
-    /// Young's modulus E of the stems [Pa] (for `effective_height = "luhar-nepf"`).
+    /// Young's modulus E of the stems \[Pa\] (for `effective_height = "luhar-nepf"`).
     #[serde(default)]
     pub e: Option<f64>,
-    /// Second moment of area I of a stem [m⁴] (with `e`).
+    /// Second moment of area I of a stem \[m⁴\] (with `e`).
     #[serde(default)]
     pub i: Option<f64>,
     /// Flexural rigidity EI [N m²] (instead of `e` and `i`).
@@ -129,7 +129,7 @@ pub struct PatchFile {
     /// Stems per m² (without `layers`).
     #[serde(default)]
     pub n: Option<f64>,
-    /// Frontal width of one stem [m] (without `layers`).
+    /// Frontal width of one stem \[m\] (without `layers`).
     #[serde(default)]
     pub b: Option<f64>,
     /// Drag coefficient or relation name (without `layers`).
@@ -152,13 +152,13 @@ pub struct PatchFile {
 /// A validated layer: heights above the bed, `a = N b`, the Cd used and where it came from.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Layer {
-    /// Lower end above the bed [m].
+    /// Lower end above the bed \[m\].
     pub z_min: f64,
-    /// Upper end above the bed [m] (the effective height for a flexible single-layer patch).
+    /// Upper end above the bed \[m\] (the effective height for a flexible single-layer patch).
     pub z_max: f64,
     /// Stems per m².
     pub n: f64,
-    /// Frontal width [m].
+    /// Frontal width \[m\].
     pub b: f64,
     /// Frontal area per unit volume a = N b [1/m].
     pub a: f64,
@@ -179,13 +179,13 @@ pub struct Layer {
 /// A validated patch.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Patch {
-    /// Start [m].
+    /// Start \[m\].
     pub x_start: f64,
-    /// End [m].
+    /// End \[m\].
     pub x_end: f64,
-    /// Rest canopy height above the bed [m] (top of the highest layer with `layers`).
+    /// Rest canopy height above the bed \[m\] (top of the highest layer with `layers`).
     pub height: f64,
-    /// Height over which the drag acts [m]: the effective height if one was given or computed,
+    /// Height over which the drag acts \[m\]: the effective height if one was given or computed,
     /// else `height`.
     pub drag_height: f64,
     /// The layers (one layer `[0, drag_height]` for a patch without `[[layers]]`).

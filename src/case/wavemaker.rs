@@ -91,37 +91,37 @@ pub struct WavemakerFile {
     /// 1 or 2 (default 1).
     #[serde(default)]
     pub order: Option<i64>,
-    /// Regular: wave height [m].
+    /// Regular: wave height \[m\].
     #[serde(default)]
     pub height: Option<f64>,
-    /// Regular: period [s].
+    /// Regular: period \[s\].
     #[serde(default)]
     pub period: Option<f64>,
     /// Irregular: spectrum shape (default jonswap).
     #[serde(default)]
     pub spectrum: Option<SpectrumName>,
-    /// Irregular: target Hm0 [m].
+    /// Irregular: target Hm0 \[m\].
     #[serde(default)]
     pub hs: Option<f64>,
-    /// Irregular: peak period [s].
+    /// Irregular: peak period \[s\].
     #[serde(default)]
     pub tp: Option<f64>,
     /// JONSWAP γ (default 3.3).
     #[serde(default)]
     pub gamma: Option<f64>,
-    /// Table spectrum CSV (f [Hz], S [m²/Hz]), relative to the case file.
+    /// Table spectrum CSV (f \[Hz\], S [m²/Hz]), relative to the case file.
     #[serde(default)]
     pub table: Option<String>,
-    /// Lower band limit [Hz] (default 0.5 fp).
+    /// Lower band limit \[Hz\] (default 0.5 fp).
     #[serde(default)]
     pub f_min: Option<f64>,
-    /// Upper band limit [Hz] (default 3 fp).
+    /// Upper band limit \[Hz\] (default 3 fp).
     #[serde(default)]
     pub f_max: Option<f64>,
     /// Number of components (default 200).
     #[serde(default)]
     pub components: Option<i64>,
-    /// Repeat period T_r [s] (alternative to `components`).
+    /// Repeat period T_r \[s\] (alternative to `components`).
     #[serde(default)]
     pub repeat_period: Option<f64>,
     /// Phase seed (default 1).
@@ -130,13 +130,13 @@ pub struct WavemakerFile {
     /// Amplitude law (default deterministic).
     #[serde(default)]
     pub amplitudes: Option<AmplitudesName>,
-    /// Difference-frequency cut-off [Hz] (default 0).
+    /// Difference-frequency cut-off \[Hz\] (default 0).
     #[serde(default)]
     pub sub_cutoff: Option<f64>,
-    /// Ramp duration [s] (default 2 T or 2 Tp).
+    /// Ramp duration \[s\] (default 2 T or 2 Tp).
     #[serde(default)]
     pub ramp: Option<f64>,
-    /// Stroke limit max |X| [m].
+    /// Stroke limit max |X| \[m\].
     #[serde(default)]
     pub max_stroke: Option<f64>,
     /// Velocity limit max |Ẋ| [m/s].
@@ -152,26 +152,26 @@ pub struct WavemakerFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AbsorptionFile {
-    /// Distance of the elevation probe from the piston's rest position [m] (default: clear of
+    /// Distance of the elevation probe from the piston's rest position \[m\] (default: clear of
     /// the piston's kernel, `2h + max |X| + 2 dp`, set by the flume).
     #[serde(default)]
     pub gauge_x: Option<f64>,
-    /// Time the correction starts to engage [s] (default: the end of the ramp).
+    /// Time the correction starts to engage \[s\] (default: the end of the ramp).
     #[serde(default)]
     pub start: Option<f64>,
-    /// Half-cosine engagement time of the correction [s] (default T or Tp).
+    /// Half-cosine engagement time of the correction \[s\] (default T or Tp).
     #[serde(default)]
     pub engage: Option<f64>,
     /// Time constant of the drift correction that pulls the accumulated correction stroke back
-    /// to zero [s] (default 20 T or 20 Tp).
+    /// to zero \[s\] (default 20 T or 20 Tp).
     #[serde(default)]
     pub drift_time: Option<f64>,
     /// Time constant of the running mean taken off the elevation error before it drives the
-    /// piston [s] (default 2 T or 2 Tp): the SWL probe's reading under waves carries a slowly
+    /// piston \[s\] (default 2 T or 2 Tp): the SWL probe's reading under waves carries a slowly
     /// varying offset of a few hundredths of dp that would otherwise walk the piston away.
     #[serde(default)]
     pub mean_time: Option<f64>,
-    /// The run stops if the accumulated correction stroke exceeds this [m] (default 0.2 depth).
+    /// The run stops if the accumulated correction stroke exceeds this \[m\] (default 0.2 depth).
     #[serde(default)]
     pub max_correction: Option<f64>,
 }
@@ -188,17 +188,17 @@ pub struct AbsorptionFile {
 /// stroke `X_c` bounded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Absorption {
-    /// Probe distance from the piston's rest position [m] (`None`: the flume's default).
+    /// Probe distance from the piston's rest position \[m\] (`None`: the flume's default).
     pub gauge_x: Option<f64>,
-    /// Start [s].
+    /// Start \[s\].
     pub start: f64,
-    /// Engagement time [s].
+    /// Engagement time \[s\].
     pub engage: f64,
-    /// Drift time constant τ [s].
+    /// Drift time constant τ \[s\].
     pub drift_time: f64,
-    /// Time constant τ_m of the running mean removed from the error [s].
+    /// Time constant τ_m of the running mean removed from the error \[s\].
     pub mean_time: f64,
-    /// Stroke limit of the correction [m].
+    /// Stroke limit of the correction \[m\].
     pub max_correction: f64,
 }
 
@@ -207,13 +207,13 @@ pub struct Absorption {
 pub struct IrregularSea {
     /// The spectrum (for a table: the table itself).
     pub spectrum: Spectrum,
-    /// Target Hm0 of the discretised set [m].
+    /// Target Hm0 of the discretised set \[m\].
     pub hs: f64,
-    /// Peak period [s].
+    /// Peak period \[s\].
     pub tp: f64,
-    /// Band `[f_min, f_max)` [Hz].
+    /// Band `[f_min, f_max)` \[Hz\].
     pub f_min: f64,
-    /// Upper band limit [Hz].
+    /// Upper band limit \[Hz\].
     pub f_max: f64,
     /// Components or repeat period.
     pub resolution: Resolution,
@@ -221,18 +221,18 @@ pub struct IrregularSea {
     pub seed: u64,
     /// Amplitude law.
     pub amplitudes: Amplitudes,
-    /// Difference-frequency cut-off [Hz].
+    /// Difference-frequency cut-off \[Hz\].
     pub sub_cutoff: f64,
 }
 
 /// Regular or irregular waves, validated.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Waves {
-    /// Regular waves of height `height` [m] and period `period` [s].
+    /// Regular waves of height `height` \[m\] and period `period` \[s\].
     Regular {
-        /// Wave height H [m].
+        /// Wave height H \[m\].
         height: f64,
-        /// Period T [s].
+        /// Period T \[s\].
         period: f64,
     },
     /// An irregular sea.
@@ -246,9 +246,9 @@ pub struct Wavemaker {
     pub waves: Waves,
     /// Generation order, 1 or 2.
     pub order: u8,
-    /// Half-cosine ramp duration [s].
+    /// Half-cosine ramp duration \[s\].
     pub ramp: f64,
-    /// Stroke limit [m].
+    /// Stroke limit \[m\].
     pub max_stroke: Option<f64>,
     /// Velocity limit [m/s].
     pub max_velocity: Option<f64>,
@@ -257,7 +257,7 @@ pub struct Wavemaker {
 }
 
 impl Wavemaker {
-    /// Regular-wave height H [m] (`None` for irregular waves).
+    /// Regular-wave height H \[m\] (`None` for irregular waves).
     pub fn height(&self) -> Option<f64> {
         match &self.waves {
             Waves::Regular { height, .. } => Some(*height),
@@ -265,7 +265,7 @@ impl Wavemaker {
         }
     }
 
-    /// Regular-wave period T [s] (`None` for irregular waves).
+    /// Regular-wave period T \[s\] (`None` for irregular waves).
     pub fn period(&self) -> Option<f64> {
         match &self.waves {
             Waves::Regular { period, .. } => Some(*period),
@@ -273,7 +273,7 @@ impl Wavemaker {
         }
     }
 
-    /// Irregular target Hm0 [m] (`None` for regular waves).
+    /// Irregular target Hm0 \[m\] (`None` for regular waves).
     pub fn hs(&self) -> Option<f64> {
         match &self.waves {
             Waves::Irregular(s) => Some(s.hs),
@@ -281,7 +281,7 @@ impl Wavemaker {
         }
     }
 
-    /// Irregular peak period Tp [s] (`None` for regular waves).
+    /// Irregular peak period Tp \[s\] (`None` for regular waves).
     pub fn tp(&self) -> Option<f64> {
         match &self.waves {
             Waves::Irregular(s) => Some(s.tp),
@@ -320,7 +320,7 @@ impl Wavemaker {
         Some(f.iter().map(|&f| scale * d.at(f)).collect())
     }
 
-    /// The linear components in depth `depth` [m] (regular: one component, phase 0).
+    /// The linear components in depth `depth` \[m\] (regular: one component, phase 0).
     pub fn components(&self, depth: f64) -> Components {
         match &self.waves {
             Waves::Regular { height, period } => Components::regular(*height, *period, depth),

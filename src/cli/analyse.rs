@@ -18,7 +18,7 @@ overlap (nperseg ≤ 2N/9), capped at 4096. Moments: rectangle rule over the one
 excluded. Hm0 interval: chi-square with Welch's equivalent degrees of freedom."
 )]
 pub struct Args {
-    /// CSV file with a header: a time column [s] and elevation columns [m].
+    /// CSV file with a header: a time column \[s\] and elevation columns \[m\].
     pub file: PathBuf,
     /// Name of the time column (default: the first column).
     #[arg(long, value_name = "NAME")]
@@ -32,10 +32,10 @@ pub struct Args {
     /// Overlap between segments in samples (default: nperseg/2).
     #[arg(long, value_name = "M")]
     pub noverlap: Option<usize>,
-    /// Lowest frequency included in the moments [Hz].
+    /// Lowest frequency included in the moments \[Hz\].
     #[arg(long, value_name = "F")]
     pub fmin: Option<f64>,
-    /// Highest frequency included in the moments [Hz].
+    /// Highest frequency included in the moments \[Hz\].
     #[arg(long, value_name = "F")]
     pub fmax: Option<f64>,
     /// Confidence level of the Hm0 interval, in (0, 1).

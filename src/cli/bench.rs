@@ -15,7 +15,7 @@ pub struct Args {
     /// coefsound 10).
     #[arg(long, value_enum, default_value_t = Preset::Standard)]
     pub preset: Preset,
-    /// Particle spacing [m] (standard: 0.02 by default, 0.02 or 0.01 are the reference figures;
+    /// Particle spacing \[m\] (standard: 0.02 by default, 0.02 or 0.01 are the reference figures;
     /// validation: 0.4/12 m by default, h/dp 12).
     #[arg(long)]
     pub dp: Option<f64>,
@@ -54,7 +54,7 @@ impl Preset {
         }
     }
 
-    /// The default spacing [m].
+    /// The default spacing \[m\].
     pub fn default_dp(self) -> f64 {
         match self {
             Preset::Standard => 0.02,
@@ -76,15 +76,15 @@ impl Preset {
 pub struct BenchResult {
     /// The case.
     pub preset: Preset,
-    /// Spacing [m].
+    /// Spacing \[m\].
     pub dp: f64,
     /// Particles.
     pub particles: usize,
     /// Steps.
     pub steps: u64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub simulated_seconds: f64,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall_seconds: f64,
     /// particles × steps / wall.
     pub particle_steps_per_second: f64,

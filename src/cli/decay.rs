@@ -9,7 +9,7 @@ use std::process::ExitCode;
 /// Arguments of `meadow decay`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// CSV table with a header, one row per gauge: position [m] and wave height [m].
+    /// CSV table with a header, one row per gauge: position \[m\] and wave height \[m\].
     pub file: PathBuf,
     /// Name of the position column.
     #[arg(long, default_value = "x", value_name = "NAME")]

@@ -21,10 +21,10 @@ pub struct Args {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
-    /// Output time step [s].
+    /// Output time step \[s\].
     #[arg(long, default_value_t = 0.01)]
     pub dt: f64,
-    /// Duration [s] (default: the case's `run.duration`).
+    /// Duration \[s\] (default: the case's `run.duration`).
     #[arg(long)]
     pub duration: Option<f64>,
 }

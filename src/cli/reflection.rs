@@ -15,9 +15,9 @@ use std::process::ExitCode;
 and counted."
 )]
 pub struct Args {
-    /// CSV file with a header: a time column [s] and the gauge elevations [m].
+    /// CSV file with a header: a time column \[s\] and the gauge elevations \[m\].
     pub file: PathBuf,
-    /// Gauge positions along the flume [m], one per gauge column, comma-separated (2 or 3).
+    /// Gauge positions along the flume \[m\], one per gauge column, comma-separated (2 or 3).
     #[arg(
         long = "x",
         value_delimiter = ',',
@@ -25,7 +25,7 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     pub x: Vec<f64>,
-    /// Still-water depth [m].
+    /// Still-water depth \[m\].
     #[arg(long, allow_hyphen_values = true)]
     pub depth: f64,
     /// Name of the time column (default: the first column).
@@ -34,10 +34,10 @@ pub struct Args {
     /// Gauge columns, comma-separated, in the order of --x (default: all but the time).
     #[arg(long, value_delimiter = ',', value_name = "A,B")]
     pub columns: Option<Vec<String>>,
-    /// Lowest frequency analysed [Hz].
+    /// Lowest frequency analysed \[Hz\].
     #[arg(long, value_name = "F")]
     pub fmin: Option<f64>,
-    /// Highest frequency analysed [Hz].
+    /// Highest frequency analysed \[Hz\].
     #[arg(long, value_name = "F")]
     pub fmax: Option<f64>,
     /// Print JSON instead of a summary.

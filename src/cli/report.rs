@@ -17,14 +17,14 @@ use std::process::ExitCode;
 pub struct Args {
     /// A run folder (gauges.csv + case.toml) or a folder of run folders.
     pub run_dir: PathBuf,
-    /// Analyse from this time on [s] (default: the whole record; `meadow validate` uses the
+    /// Analyse from this time on \[s\] (default: the whole record; `meadow validate` uses the
     /// case's `analysis.t_start`).
     #[arg(long)]
     pub t_start: Option<f64>,
-    /// Analyse up to this time [s].
+    /// Analyse up to this time \[s\].
     #[arg(long)]
     pub t_end: Option<f64>,
-    /// Welch segment length [s] (default: max(window/8, 8 peak periods)).
+    /// Welch segment length \[s\] (default: max(window/8, 8 peak periods)).
     #[arg(long)]
     pub segment: Option<f64>,
 }

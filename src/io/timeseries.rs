@@ -27,9 +27,9 @@ pub const MIN_SAMPLES: usize = 4;
 pub struct TimeSeries {
     /// Name of the time column.
     pub time_name: String,
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub t: Vec<f64>,
-    /// Mean sampling interval [s].
+    /// Mean sampling interval \[s\].
     pub dt: f64,
     /// Column names, in the order of `columns`.
     pub names: Vec<String>,
@@ -38,7 +38,7 @@ pub struct TimeSeries {
 }
 
 impl TimeSeries {
-    /// Sampling frequency `1/dt` [Hz].
+    /// Sampling frequency `1/dt` \[Hz\].
     pub fn fs(&self) -> f64 {
         1.0 / self.dt
     }
@@ -134,9 +134,9 @@ pub enum TimeSeriesError {
         row: usize,
         /// 1-based row of the earlier sample.
         prev: usize,
-        /// The step found [s].
+        /// The step found \[s\].
         step: f64,
-        /// The mean step [s].
+        /// The mean step \[s\].
         dt: f64,
         /// The relative tolerance.
         tol: f64,

@@ -6,9 +6,9 @@ use std::path::Path;
 
 /// One snapshot's arrays (any order; boundary and fluid together).
 pub struct Snapshot<'a> {
-    /// x [m].
+    /// x \[m\].
     pub x: &'a [f64],
-    /// z [m].
+    /// z \[m\].
     pub z: &'a [f64],
     /// Horizontal velocity [m/s].
     pub u: &'a [f64],
@@ -16,7 +16,7 @@ pub struct Snapshot<'a> {
     pub w: &'a [f64],
     /// Density [kg/m³].
     pub rho: &'a [f64],
-    /// Pressure [Pa].
+    /// Pressure \[Pa\].
     pub p: &'a [f64],
     /// 0 boundary, 1 fluid.
     pub kind: &'a [u8],

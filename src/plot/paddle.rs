@@ -8,21 +8,21 @@ use std::path::Path;
 
 /// Data of the figure.
 pub struct PaddleFigure<'a> {
-    /// Frequencies of the target spectrum [Hz].
+    /// Frequencies of the target spectrum \[Hz\].
     pub target_f: &'a [f64],
     /// Target spectrum [m²/Hz].
     pub target_s: &'a [f64],
-    /// Frequencies of the realised spectrum [Hz].
+    /// Frequencies of the realised spectrum \[Hz\].
     pub welch_f: &'a [f64],
     /// Realised spectrum [m²/Hz].
     pub welch_s: &'a [f64],
-    /// Times of the stretch [s].
+    /// Times of the stretch \[s\].
     pub t: &'a [f64],
-    /// First-order displacement [m].
+    /// First-order displacement \[m\].
     pub x1: &'a [f64],
-    /// Second-order displacement (super + sub) [m].
+    /// Second-order displacement (super + sub) \[m\].
     pub x2: &'a [f64],
-    /// Total displacement [m].
+    /// Total displacement \[m\].
     pub x: &'a [f64],
     /// Title.
     pub title: &'a str,

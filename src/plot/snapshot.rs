@@ -23,13 +23,13 @@ pub struct CanopyOutline {
 
 /// What a snapshot shows.
 pub struct Frame<'a> {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t: f64,
-    /// Particle spacing [m] (each particle is a filled square of this side).
+    /// Particle spacing \[m\] (each particle is a filled square of this side).
     pub dp: f64,
-    /// Positions [m].
+    /// Positions \[m\].
     pub x: &'a [f64],
-    /// Positions [m].
+    /// Positions \[m\].
     pub z: &'a [f64],
     /// Horizontal velocity [m/s].
     pub u: &'a [f64],

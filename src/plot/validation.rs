@@ -71,9 +71,9 @@ pub struct TimeseriesFigure<'a> {
     pub title: &'a str,
     /// One curve per gauge (x = time).
     pub series: &'a [Curve],
-    /// Vertical offset between curves [m].
+    /// Vertical offset between curves \[m\].
     pub offset: f64,
-    /// The analysis window [s].
+    /// The analysis window \[s\].
     pub window: (f64, f64),
 }
 
@@ -123,13 +123,13 @@ pub fn timeseries(path: &Path, f: &TimeseriesFigure) -> Result<(), DynErr> {
 pub struct SpectraFigure<'a> {
     /// Caption.
     pub title: &'a str,
-    /// One spectrum per gauge (x = f [Hz], y = S [m²/Hz]).
+    /// One spectrum per gauge (x = f \[Hz\], y = S [m²/Hz]).
     pub curves: &'a [Curve],
     /// The target density, if any.
     pub target: Option<&'a Curve>,
-    /// The band of the spectral checks [Hz].
+    /// The band of the spectral checks \[Hz\].
     pub band: (f64, f64),
-    /// Upper end of the frequency axis [Hz].
+    /// Upper end of the frequency axis \[Hz\].
     pub f_max: f64,
 }
 
@@ -253,7 +253,7 @@ pub struct HeightsFigure<'a> {
     pub y_desc: &'a str,
     /// The panels.
     pub panels: &'a [HeightsPanel],
-    /// Length of the flume [m].
+    /// Length of the flume \[m\].
     pub x_max: f64,
 }
 

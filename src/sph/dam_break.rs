@@ -35,13 +35,13 @@ pub const BED_BAND: f64 = 0.05;
 /// A dam-break geometry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DamBreak {
-    /// Column width `a` [m].
+    /// Column width `a` \[m\].
     pub a: f64,
-    /// Column height [m].
+    /// Column height \[m\].
     pub height: f64,
-    /// Tank length from the back wall [m].
+    /// Tank length from the back wall \[m\].
     pub tank: f64,
-    /// Wall height [m].
+    /// Wall height \[m\].
     pub wall: f64,
 }
 
@@ -68,7 +68,7 @@ impl DamBreak {
         }
     }
 
-    /// `√(2g/a)`: multiplies t [s] into `T*`.
+    /// `√(2g/a)`: multiplies t \[s\] into `T*`.
     pub fn time_scale(&self) -> f64 {
         (2.0 * G / self.a).sqrt()
     }
@@ -112,11 +112,11 @@ pub fn dualsphysics_numerics() -> Numerics {
 /// A simulated front record.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FrontRecord {
-    /// Column width `a` [m].
+    /// Column width `a` \[m\].
     pub a: f64,
-    /// Particle spacing [m].
+    /// Particle spacing \[m\].
     pub dp: f64,
-    /// Times [s].
+    /// Times \[s\].
     pub t: Vec<f64>,
     /// `T*` of each sample.
     pub t_star: Vec<f64>,
@@ -138,7 +138,7 @@ pub struct FrontRecord {
     pub particles: usize,
     /// Time steps taken.
     pub steps: u64,
-    /// Wall-clock time of the run [s].
+    /// Wall-clock time of the run \[s\].
     pub wall_seconds: f64,
 }
 

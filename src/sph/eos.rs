@@ -12,7 +12,7 @@ pub struct Tait {
     pub rho0: f64,
     /// Reference sound speed c0 [m/s].
     pub c0: f64,
-    /// B = c0² ρ0 / γ [Pa].
+    /// B = c0² ρ0 / γ \[Pa\].
     pub b: f64,
 }
 

@@ -104,7 +104,7 @@ pub trait Pair {
 /// [`Pair::gather`] over a receiver's columns of cells, in order: for each column `(rp, rq)`
 /// first `p`'s neighbours in `rp`, then `q`'s in `rq` (the boundary group and the fluid group of
 /// the column). The same pairs, order and bits as calling [`Pair::gather`] for each in turn; with
-/// AVX2 in one call ([`gather_columns_avx2`]), so that what a gather sets up (the receiver's
+/// AVX2 in one call (`gather_columns_avx2`), so that what a gather sets up (the receiver's
 /// values in registers, the constants) is set up once per receiver instead of once per range.
 #[inline(always)]
 pub fn gather_columns<P: Pair, Q: Pair<Acc = P::Acc>>(
@@ -262,9 +262,9 @@ unsafe fn gather_blocks<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
 /// The per-particle fields a gather reads (whole arrays, boundary `0..nb` then fluid).
 #[derive(Clone, Copy)]
 pub struct Fields<'a> {
-    /// x [m].
+    /// x \[m\].
     pub x: &'a [f64],
-    /// z [m].
+    /// z \[m\].
     pub z: &'a [f64],
     /// Horizontal velocity [m/s].
     pub u: &'a [f64],
@@ -272,7 +272,7 @@ pub struct Fields<'a> {
     pub w: &'a [f64],
     /// Density [kg/m³].
     pub rho: &'a [f64],
-    /// Pressure [Pa].
+    /// Pressure \[Pa\].
     pub pres: &'a [f64],
     /// 1/ρ.
     pub irho: &'a [f64],
@@ -349,7 +349,7 @@ pub struct Consts {
 }
 
 /// Forces on a fluid particle (acceleration, density rate, viscous dt bound). `repr(C)`: the
-/// AVX2 path adds to the sums four at a time ([`add_lanes`]) in this field order.
+/// AVX2 path adds to the sums four at a time (`add_lanes`) in this field order.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C)]
 pub struct FluidOut {
@@ -519,7 +519,7 @@ impl Pair for FluidFluid<'_> {
     }
 
     /// Without CCSPH and Antuono's term (the defaults) the four lanes' terms are evaluated at
-    /// once in AVX2 lanes ([`F64x4`]: the same IEEE operations, so the same bits per lane), then
+    /// once in AVX2 lanes (`F64x4`: the same IEEE operations, so the same bits per lane), then
     /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
@@ -568,7 +568,7 @@ fn add_lanes(o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32) {
 }
 
 /// A neighbour's values a fluid receiver's terms read (one neighbour in `f64`, four in
-/// [`F64x4`]).
+/// `F64x4`).
 #[derive(Clone, Copy)]
 struct Neighbour<T> {
     u: T,
@@ -622,7 +622,7 @@ impl FluidTerms<f64> {
 /// ([`terms::diffusion`], with Antuono's term `antuono` if on; apart when the free-surface band
 /// switches it); a boundary neighbour (`wall = Some((vu, vw))`, the velocity its viscous term
 /// sees: the wall's own, or with mDBC free slip its mirror of the fluid's) adds none. Written
-/// once for `f64` and [`F64x4`].
+/// once for `f64` and `F64x4`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn pair_terms<T: Real>(
@@ -868,9 +868,9 @@ impl GhostAcc {
 /// Fluid neighbours of a ghost node: the first-order consistent kernel sums of English et al.
 /// (2022) ([`GhostSums::add`]).
 pub struct Ghost<'a> {
-    /// x [m].
+    /// x \[m\].
     pub x: &'a [f64],
-    /// z [m].
+    /// z \[m\].
     pub z: &'a [f64],
     /// Horizontal velocity [m/s].
     pub u: &'a [f64],
@@ -932,7 +932,7 @@ impl Pair for Ghost<'_> {
         );
     }
 
-    /// The four lanes' terms at once in AVX2 lanes ([`GhostSums::terms`] for [`F64x4`]), then
+    /// The four lanes' terms at once in AVX2 lanes ([`GhostSums::terms`] for `F64x4`), then
     /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]

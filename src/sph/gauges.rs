@@ -70,7 +70,7 @@ fn sums(sim: &Simulation, x: f64, z: f64) -> (f64, f64, f64, f64) {
     (mw, vw, vwu, vww)
 }
 
-/// Free-surface elevation above the still-water level at `x` [m] (SWL method).
+/// Free-surface elevation above the still-water level at `x` \[m\] (SWL method).
 pub fn elevation(sim: &Simulation, flume: &Flume, x: f64) -> f64 {
     elevation_with(sim, x, flume.bed_z(x), flume.depth)
 }
@@ -100,7 +100,7 @@ pub fn elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -> f64 {
     }
 }
 
-/// Mass-column elevation above the still-water level at `x` [m] (module doc). Within 4h of the
+/// Mass-column elevation above the still-water level at `x` \[m\] (module doc). Within 4h of the
 /// piston or the end wall the wider of its two kernels reaches past the wall, misses columns and
 /// reads high (0.18 dp at 4h/1.7 from the wall on a lattice at rest).
 pub fn column_elevation(sim: &Simulation, flume: &Flume, x: f64) -> f64 {
@@ -165,7 +165,7 @@ pub fn drag_power(sim: &Simulation, patch: usize) -> (f64, f64) {
     (on_particles, field)
 }
 
-/// Surge-front position [m]: the largest `x` where the kernel-summed fluid mass reaches
+/// Surge-front position \[m\]: the largest `x` where the kernel-summed fluid mass reaches
 /// `0.5 ρ0` at some height in `[z_lo, z_hi]` (module doc). The verticals are scanned backwards
 /// from beyond the foremost particle in steps of dp/4, each in steps of dp/4; the crossing is
 /// located by linear interpolation of the vertical maximum between the two verticals around it.

@@ -58,9 +58,9 @@ use serde::{Deserialize, Serialize};
 /// Derived constants of the scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
-    /// Particle spacing [m].
+    /// Particle spacing \[m\].
     pub dp: f64,
-    /// Smoothing length h = coefh √2 dp [m].
+    /// Smoothing length h = coefh √2 dp \[m\].
     pub h: f64,
     /// Particle mass ρ0 dp² [kg/m].
     pub mass: f64,
@@ -87,7 +87,7 @@ pub struct Params {
     /// ρ0 g / c0²: the hydrostatic density difference per metre of height (see
     /// [`terms::diffusion`]).
     pub rhoh_per_m: f64,
-    /// Still-water level used for the hydrostatic density [m].
+    /// Still-water level used for the hydrostatic density \[m\].
     pub swl: f64,
     /// Accepted density range [kg/m³] (DualSPHysics' RhopOut limits 700–1300 for ρ0 = 1000).
     pub rho_bounds: (f64, f64),
@@ -156,11 +156,11 @@ impl Params {
 /// The integrator state that a checkpoint must hold besides the particles.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Clock {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t: f64,
     /// Steps done.
     pub step: u64,
-    /// The last time step [s].
+    /// The last time step \[s\].
     pub dt: f64,
 }
 
@@ -185,15 +185,15 @@ fn par_fill<T: Send>(out: &mut [T], first: usize, f: impl Fn(usize) -> T + Sync)
 /// What an absorbing piston carries from step to step (checkpointed).
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AbsorberState {
-    /// Accumulated correction stroke `X_c` at the step start [m].
+    /// Accumulated correction stroke `X_c` at the step start \[m\].
     pub offset: f64,
     /// Correction velocity `ΔU` over the current step [m/s].
     pub du: f64,
-    /// Start time of the step `du` belongs to [s].
+    /// Start time of the step `du` belongs to \[s\].
     pub t_n: f64,
-    /// Running mean of the elevation error `η_T − η_M` [m].
+    /// Running mean of the elevation error `η_T − η_M` \[m\].
     pub e_mean: f64,
-    /// The probe's reading of the still water at t = 0 [m] (its offset from the SWL, removed
+    /// The probe's reading of the still water at t = 0 \[m\] (its offset from the SWL, removed
     /// from every later reading); `None` until the first step.
     pub eta0: Option<f64>,
 }
@@ -215,23 +215,23 @@ pub struct AbsorberState {
 /// shallow-water limit is the first term) plus the correction.
 #[derive(Debug, Clone)]
 pub struct Absorber {
-    /// Probe position [m].
+    /// Probe position \[m\].
     pub gauge_x: f64,
-    /// Bed height at the probe [m].
+    /// Bed height at the probe \[m\].
     pub bed_z: f64,
-    /// Still-water depth [m] (SWL = bed + depth at the paddle).
+    /// Still-water depth \[m\] (SWL = bed + depth at the paddle).
     pub depth: f64,
     /// `√(g/h)` [1/s].
     pub gain: f64,
-    /// Engagement start [s].
+    /// Engagement start \[s\].
     pub start: f64,
-    /// Engagement time [s].
+    /// Engagement time \[s\].
     pub engage: f64,
-    /// Drift time constant τ [s].
+    /// Drift time constant τ \[s\].
     pub drift_time: f64,
-    /// Time constant τ_m of the error's running mean [s].
+    /// Time constant τ_m of the error's running mean \[s\].
     pub mean_time: f64,
-    /// Stop the run beyond this correction stroke [m].
+    /// Stop the run beyond this correction stroke \[m\].
     pub max_correction: f64,
     /// The target at the probe.
     pub target: crate::wavemaker::target::Target,
@@ -244,13 +244,13 @@ pub struct Absorber {
 /// The physical and numerical cause of a stopped run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Blowup {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t: f64,
     /// Original particle index.
     pub particle: u32,
-    /// Position [m].
+    /// Position \[m\].
     pub x: f64,
-    /// Position [m].
+    /// Position \[m\].
     pub z: f64,
     /// What went wrong.
     pub cause: String,
@@ -309,7 +309,7 @@ pub struct Simulation {
 
 impl Simulation {
     /// Build the initial state of a flume: layout, hydrostatic densities, grid. `back` is the
-    /// largest backward piston excursion to allow for [m].
+    /// largest backward piston excursion to allow for \[m\].
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         flume: &Flume,

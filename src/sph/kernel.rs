@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 /// Wendland C2 kernel for a fixed smoothing length.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Wendland {
-    /// Smoothing length h [m].
+    /// Smoothing length h \[m\].
     pub h: f64,
     /// Normalisation α_D = 7/(4πh²).
     pub alpha_d: f64,

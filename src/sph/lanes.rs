@@ -1,5 +1,5 @@
 //! The number type of the pair terms: `f64`, or four `f64` lanes of an AVX2 register
-//! ([`F64x4`]). The terms of [`super::terms`] and the kernel gradient are written once, generic
+//! (`F64x4`). The terms of [`super::terms`] and the kernel gradient are written once, generic
 //! over [`Real`]; the interaction loop evaluates them for one neighbour (`f64`) or for four
 //! neighbours at once (`F64x4`). Every operation of `F64x4` is the IEEE operation of `f64` in
 //! each lane (add, subtract, multiply, divide and square root are correctly rounded in both;

@@ -15,11 +15,11 @@ use serde::{Deserialize, Serialize};
 /// A uniform grid of square cells covering the domain.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Grid {
-    /// Lower-left corner x [m].
+    /// Lower-left corner x \[m\].
     pub x0: f64,
-    /// Lower-left corner z [m].
+    /// Lower-left corner z \[m\].
     pub z0: f64,
-    /// Cell size (≥ the kernel support 2h) [m].
+    /// Cell size (≥ the kernel support 2h) \[m\].
     pub size: f64,
     /// Cells along x.
     pub ncx: usize,
@@ -46,12 +46,12 @@ impl Grid {
         self.ncx * self.ncz
     }
 
-    /// Upper x bound [m].
+    /// Upper x bound \[m\].
     pub fn x1(&self) -> f64 {
         self.x0 + self.size * self.ncx as f64
     }
 
-    /// Upper z bound [m].
+    /// Upper z bound \[m\].
     pub fn z1(&self) -> f64 {
         self.z0 + self.size * self.ncz as f64
     }

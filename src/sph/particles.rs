@@ -25,9 +25,9 @@ pub const PISTON: u8 = 1;
 pub struct Particles {
     /// Number of boundary particles.
     pub nb: usize,
-    /// x [m].
+    /// x \[m\].
     pub x: Vec<f64>,
-    /// z [m].
+    /// z \[m\].
     pub z: Vec<f64>,
     /// Horizontal velocity [m/s].
     pub u: Vec<f64>,
@@ -72,15 +72,15 @@ pub enum FluidRegion {
     BelowSwl,
     /// `0 < x < x_max`, `z_bed < z < z_max` (a column released at t = 0).
     Box {
-        /// Right edge of the column [m].
+        /// Right edge of the column \[m\].
         x_max: f64,
-        /// Column height [m].
+        /// Column height \[m\].
         z_max: f64,
     },
 }
 
 /// Build the initial particles. Densities are set by the caller (hydrostatic).
-/// `back` is the length the bed extends behind the piston [m].
+/// `back` is the length the bed extends behind the piston \[m\].
 pub fn layout(flume: &Flume, dp: f64, layers: usize, region: FluidRegion, back: f64) -> Particles {
     let mut p = Particles::default();
     let layers = layers as i64;

@@ -58,9 +58,9 @@ pub struct RunSummary {
     pub boundary_particles: usize,
     /// Steps (of this session, if resumed).
     pub steps: u64,
-    /// Simulated time reached [s].
+    /// Simulated time reached \[s\].
     pub simulated_seconds: f64,
-    /// Wall-clock time of this session [s].
+    /// Wall-clock time of this session \[s\].
     pub wall_seconds: f64,
     /// particles × steps / wall seconds.
     pub particle_steps_per_second: f64,
@@ -73,9 +73,9 @@ pub struct RunSummary {
     pub rho_min: f64,
     /// Highest fluid density seen at a step end [kg/m³].
     pub rho_max: f64,
-    /// dp [m], h [m], c0 [m/s].
+    /// dp \[m\], h \[m\], c0 [m/s].
     pub dp: f64,
-    /// Smoothing length [m].
+    /// Smoothing length \[m\].
     pub h: f64,
     /// Sound speed [m/s].
     pub c0: f64,
@@ -91,13 +91,13 @@ pub enum RunError {
         "run stopped at t = {t:.6} s: particle {particle} at (x = {x:.4}, z = {z:.4}) m: {cause}"
     )]
     Unstable {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// Particle (original index).
         particle: u32,
-        /// x [m].
+        /// x \[m\].
         x: f64,
-        /// z [m].
+        /// z \[m\].
         z: f64,
         /// Cause.
         cause: String,
@@ -226,7 +226,7 @@ gauge_interval = 0.02
 duration = 2.0
 "#;
 
-/// The spacing of [`VALIDATION_BENCH_CASE`] (h/dp = 12) [m].
+/// The spacing of [`VALIDATION_BENCH_CASE`] (h/dp = 12) \[m\].
 pub const VALIDATION_BENCH_DP: f64 = 0.4 / 12.0;
 
 /// The validation-numerics throughput case at spacing `dp` ([`VALIDATION_BENCH_CASE`]).

@@ -29,11 +29,11 @@ use std::f64::consts::PI;
 /// The wave and tank.
 #[derive(Debug, Clone, Copy)]
 pub struct StandingWave {
-    /// Target period [s] (the tank length is rounded to whole dp, so the period shifts a little).
+    /// Target period \[s\] (the tank length is rounded to whole dp, so the period shifts a little).
     pub period: f64,
-    /// Still-water depth [m].
+    /// Still-water depth \[m\].
     pub depth: f64,
-    /// Amplitude at the antinodes [m].
+    /// Amplitude at the antinodes \[m\].
     pub amp: f64,
     /// Depth over particle spacing.
     pub hdp: f64,
@@ -44,11 +44,11 @@ pub struct StandingWave {
 /// What [`StandingWave::run`] measured.
 #[derive(Debug, Clone)]
 pub struct StandingDecay {
-    /// Tank length = wavelength [m].
+    /// Tank length = wavelength \[m\].
     pub length: f64,
     /// Wavenumber [1/m].
     pub k: f64,
-    /// Linear period of the tank's mode [s].
+    /// Linear period of the tank's mode \[s\].
     pub period: f64,
     /// Linear group velocity [m/s].
     pub cg: f64,
@@ -60,7 +60,7 @@ pub struct StandingDecay {
     pub gamma_viscous: f64,
     /// The modal amplitude (over a) at the first and last peak.
     pub first_last: (f64, f64),
-    /// Every peak of the modal amplitude: (t [s], amplitude over a).
+    /// Every peak of the modal amplitude: (t \[s\], amplitude over a).
     pub peaks: Vec<(f64, f64)>,
     /// Particles (fluid and walls).
     pub particles: usize,

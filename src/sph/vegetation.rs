@@ -103,9 +103,9 @@ impl std::fmt::Debug for VegetationDrag {
 /// Per-layer figures for the run summary.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct LayerReport {
-    /// Lower end above the bed [m].
+    /// Lower end above the bed \[m\].
     pub z_min: f64,
-    /// Upper end above the bed [m].
+    /// Upper end above the bed \[m\].
     pub z_max: f64,
     /// a = N b [1/m].
     pub a: f64,
@@ -125,11 +125,11 @@ pub struct LayerReport {
 /// layer (for a single-layer patch: the patch's); all layers are in `layers`.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct PatchReport {
-    /// Start [m].
+    /// Start \[m\].
     pub x_start: f64,
-    /// End [m].
+    /// End \[m\].
     pub x_end: f64,
-    /// Height over which the drag acts [m].
+    /// Height over which the drag acts \[m\].
     pub drag_height: f64,
     /// a = N b [1/m].
     pub a: f64,

@@ -266,15 +266,15 @@ impl FromStr for CdRelation {
 /// Incident wave and vegetation conditions from which a relation is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WaveVegConditions {
-    /// Water depth h [m].
+    /// Water depth h \[m\].
     pub depth: f64,
-    /// Representative wave period T [s] (module doc: Tp for spectra, or as the source defines).
+    /// Representative wave period T \[s\] (module doc: Tp for spectra, or as the source defines).
     pub period: f64,
-    /// Wave height [m]: Hrms for random waves, H for regular waves (module doc).
+    /// Wave height \[m\]: Hrms for random waves, H for regular waves (module doc).
     pub height: f64,
-    /// Stem (blade) frontal width b [m].
+    /// Stem (blade) frontal width b \[m\].
     pub b: f64,
-    /// Canopy height l_v above the bed [m] (may exceed h: emergent).
+    /// Canopy height l_v above the bed \[m\] (may exceed h: emergent).
     pub lv: f64,
     /// Stem density N [stems/m²] (no relation here needs it; kept for reporting).
     pub density: Option<f64>,
@@ -360,7 +360,7 @@ pub struct CdResult {
 /// Result of [`luhar_nepf_effective_height`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct EffectiveHeight {
-    /// Effective height l_e [m].
+    /// Effective height l_e \[m\].
     pub le: f64,
     /// l_e/l_v.
     pub ratio: f64,

@@ -11,7 +11,7 @@
 use crate::G;
 use std::f64::consts::PI;
 
-/// Wavenumber `k` [1/m] of a linear wave of angular frequency `omega` [rad/s] in depth `h` [m].
+/// Wavenumber `k` [1/m] of a linear wave of angular frequency `omega` [rad/s] in depth `h` \[m\].
 ///
 /// Solves `ω² = g k tanh(kh)` by Newton's method started from Guo (2002). Returns `0` for
 /// `omega == 0`. `omega` and `h` must be finite and `h > 0` (checked by the callers that take user
@@ -63,7 +63,7 @@ pub fn biesel(kh: f64) -> f64 {
 pub struct Dispersion {
     /// Wavenumber [1/m].
     pub k: f64,
-    /// Wavelength `2π/k` [m].
+    /// Wavelength `2π/k` \[m\].
     pub wavelength: f64,
     /// Phase celerity `ω/k` [m/s].
     pub celerity: f64,
@@ -76,12 +76,12 @@ pub struct Dispersion {
 }
 
 impl Dispersion {
-    /// Linear-wave quantities for wave period `period` [s] in depth `h` [m].
+    /// Linear-wave quantities for wave period `period` \[s\] in depth `h` \[m\].
     pub fn from_period(period: f64, h: f64) -> Self {
         Self::from_omega(2.0 * PI / period, h)
     }
 
-    /// Linear-wave quantities for angular frequency `omega` [rad/s] in depth `h` [m].
+    /// Linear-wave quantities for angular frequency `omega` [rad/s] in depth `h` \[m\].
     pub fn from_omega(omega: f64, h: f64) -> Self {
         let k = wavenumber(omega, h);
         let kh = k * h;

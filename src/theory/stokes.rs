@@ -13,8 +13,8 @@
 
 use super::Dispersion;
 
-/// Bound second-harmonic amplitude `a₂` [m] of a regular wave of height `height` = 2a [m] and
-/// period `period` [s] in depth `depth` [m] (module doc).
+/// Bound second-harmonic amplitude `a₂` \[m\] of a regular wave of height `height` = 2a \[m\] and
+/// period `period` \[s\] in depth `depth` \[m\] (module doc).
 pub fn second_harmonic(height: f64, period: f64, depth: f64) -> f64 {
     let d = Dispersion::from_period(period, depth);
     let (k, kh) = (d.k, d.kh);

@@ -104,11 +104,11 @@ pub enum StreamError {
 /// A converged steady wave (SI units; z up from the still-water level, bed at z = −depth).
 #[derive(Debug, Clone, Serialize)]
 pub struct StreamWave {
-    /// Still-water (mean) depth h [m].
+    /// Still-water (mean) depth h \[m\].
     pub depth: f64,
-    /// Crest-to-trough height H [m].
+    /// Crest-to-trough height H \[m\].
     pub height: f64,
-    /// Period T [s] in the fixed (laboratory) frame.
+    /// Period T \[s\] in the fixed (laboratory) frame.
     pub period: f64,
     /// The current condition the wave was solved with.
     pub current: Current,
@@ -116,7 +116,7 @@ pub struct StreamWave {
     pub modes: usize,
     /// Wavenumber k [1/m] (differs from linear dispersion by the amplitude dispersion).
     pub k: f64,
-    /// Wavelength 2π/k [m].
+    /// Wavelength 2π/k \[m\].
     pub wavelength: f64,
     /// Celerity c = L/T [m/s].
     pub celerity: f64,
@@ -124,9 +124,9 @@ pub struct StreamWave {
     pub mean_eulerian: f64,
     /// Depth-mean mass-transport velocity ū₂ = c − Q/h [m/s].
     pub mass_transport: f64,
-    /// Crest elevation above the still-water level [m].
+    /// Crest elevation above the still-water level \[m\].
     pub crest: f64,
-    /// Trough elevation (negative) [m].
+    /// Trough elevation (negative) \[m\].
     pub trough: f64,
     /// Volume flux under the surface in the moving frame, Q [m²/s].
     pub q: f64,
@@ -276,8 +276,8 @@ fn newton(z: &mut DVector<f64>, lay: &Layout, height: f64, period: f64, current:
 }
 
 impl StreamWave {
-    /// Solve for the steady wave of crest-to-trough `height` [m] and fixed-frame `period` [s] in
-    /// still-water `depth` [m] on the given mean `current`, with `modes` Fourier modes (N; 16 to
+    /// Solve for the steady wave of crest-to-trough `height` \[m\] and fixed-frame `period` \[s\] in
+    /// still-water `depth` \[m\] on the given mean `current`, with `modes` Fourier modes (N; 16 to
     /// 32 cover everything short of the highest waves, Fenton 1988 §5).
     pub fn solve(
         depth: f64,
@@ -463,13 +463,13 @@ impl StreamWave {
         }
     }
 
-    /// Amplitude of the j-th harmonic of the surface elevation, `E_j` [m] (j ≥ 1; `E_1` is the
+    /// Amplitude of the j-th harmonic of the surface elevation, `E_j` \[m\] (j ≥ 1; `E_1` is the
     /// fundamental's amplitude, which is not H/2 for a nonlinear wave).
     pub fn eta_harmonic(&self, j: usize) -> f64 {
         self.e.get(j).copied().unwrap_or(0.0)
     }
 
-    /// Surface elevation above the still-water level at phase θ = kx − ωt [m].
+    /// Surface elevation above the still-water level at phase θ = kx − ωt \[m\].
     pub fn eta(&self, theta: f64) -> f64 {
         self.e
             .iter()
@@ -630,9 +630,9 @@ pub enum HeightMeasure {
 pub struct DalrympleFactor {
     /// Nonlinear decay rate over Dalrymple's at the same measured height (1 for H → 0).
     pub factor: f64,
-    /// Crest-to-trough height of the steady wave compared [m].
+    /// Crest-to-trough height of the steady wave compared \[m\].
     pub height: f64,
-    /// Its fundamental height 2E₁ [m].
+    /// Its fundamental height 2E₁ \[m\].
     pub fundamental: f64,
 }
 
@@ -641,9 +641,9 @@ pub struct DalrympleFactor {
 /// its local height).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WaveFamily {
-    /// Still-water depth h [m].
+    /// Still-water depth h \[m\].
     pub depth: f64,
-    /// Period T [s].
+    /// Period T \[s\].
     pub period: f64,
     /// The mean current (a closed flume: `MassTransport(0.0)`).
     pub current: Current,
@@ -654,7 +654,7 @@ pub struct WaveFamily {
 /// A uniform bottom-mounted canopy of rigid stems for the drag work (`docs/vegetation-theory.md` §1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Canopy {
-    /// Height above the bed [m].
+    /// Height above the bed \[m\].
     pub height: f64,
     /// Bulk drag coefficient.
     pub cd: f64,
@@ -774,7 +774,7 @@ impl WaveFamily {
         })
     }
 
-    /// The measured height along the canopy at distances `xs` [m] (≥ 0) from its leading edge,
+    /// The measured height along the canopy at distances `xs` \[m\] (≥ 0) from its leading edge,
     /// where it is `h0`: the energy balance of [`Self::decay_slope`] integrated by RK4 in steps of
     /// at most 0.25 m. Fitting `H₀/H = 1 + βx` to these points the way a flume's gauges are
     /// fitted gives the β this nonlinear energy balance predicts for them (the local rate

@@ -92,9 +92,9 @@ pub fn check_non_negative(name: &str, value: f64) -> Result<f64, InputError> {
 /// its bulk drag coefficient and frontal area per unit volume `a = N b`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CanopyLayer {
-    /// Lower end above the bed [m] (0 for a bottom-mounted canopy, `d3` for a suspended one).
+    /// Lower end above the bed \[m\] (0 for a bottom-mounted canopy, `d3` for a suspended one).
     pub z_min: f64,
-    /// Upper end above the bed [m] (clipped to the depth where it matters).
+    /// Upper end above the bed \[m\] (clipped to the depth where it matters).
     pub z_max: f64,
     /// Bulk drag coefficient [-].
     pub cd: f64,
@@ -248,19 +248,19 @@ impl FromStr for DecayModel {
 /// Inputs of [`decay`]: one bottom-mounted canopy (the `meadow theory vegetation` calculator).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DecayInput {
-    /// Water depth h [m].
+    /// Water depth h \[m\].
     pub depth: f64,
-    /// Wave period T [s] (for random waves: the representative period, e.g. Tp).
+    /// Wave period T \[s\] (for random waves: the representative period, e.g. Tp).
     pub period: f64,
-    /// H0 (Dalrymple) or Hrms0 (Mendez & Losada) at the leading edge [m].
+    /// H0 (Dalrymple) or Hrms0 (Mendez & Losada) at the leading edge \[m\].
     pub height: f64,
     /// Bulk drag coefficient Cd [-].
     pub cd: f64,
     /// Frontal area per unit volume a = N b [1/m].
     pub a: f64,
-    /// Canopy height l above the bed [m] (`l ≥ h`: emergent, clipped to h).
+    /// Canopy height l above the bed \[m\] (`l ≥ h`: emergent, clipped to h).
     pub canopy: f64,
-    /// Distance into the field at which to report the height [m].
+    /// Distance into the field at which to report the height \[m\].
     pub x: f64,
 }
 
@@ -275,7 +275,7 @@ pub struct DecayResult {
     pub kh: f64,
     /// α̃ (Dalrymple) or β̃ (Mendez & Losada) [1/m].
     pub coefficient: f64,
-    /// H(x) or Hrms(x) [m].
+    /// H(x) or Hrms(x) \[m\].
     pub height_at_x: f64,
     /// Whether the canopy reaches the surface (l ≥ h) and was clipped to h.
     pub emergent: bool,

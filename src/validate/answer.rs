@@ -27,11 +27,11 @@ use std::path::Path;
 pub struct GaugeAnswer {
     /// Gauge name.
     pub name: String,
-    /// Position from the paddle [m].
+    /// Position from the paddle \[m\].
     pub x: f64,
-    /// Measured height [m] (first harmonic 2a₁, or Hm0).
+    /// Measured height \[m\] (first harmonic 2a₁, or Hm0).
     pub height: f64,
-    /// Measured period [s] (mean zero-crossing period, or Tp).
+    /// Measured period \[s\] (mean zero-crossing period, or Tp).
     pub period: f64,
 }
 
@@ -42,11 +42,11 @@ pub struct Answer {
     pub height_kind: &'static str,
     /// What `period` is.
     pub period_kind: &'static str,
-    /// The paddle's target height [m] (H or Hs).
+    /// The paddle's target height \[m\] (H or Hs).
     pub target_height: f64,
-    /// The target period [s] (T or Tp).
+    /// The target period \[s\] (T or Tp).
     pub target_period: f64,
-    /// The analysis window [s].
+    /// The analysis window \[s\].
     pub window: (f64, f64),
     /// Per elevation gauge outside the damping zone.
     pub gauges: Vec<GaugeAnswer>,

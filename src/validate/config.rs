@@ -29,15 +29,15 @@ pub struct SpecError {
 /// The validated analysis window and band.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Analysis {
-    /// Start of the window [s] (default 0).
+    /// Start of the window \[s\] (default 0).
     pub t_start: Option<f64>,
-    /// End of the window [s] (default: the record's end).
+    /// End of the window \[s\] (default: the record's end).
     pub t_end: Option<f64>,
-    /// Lower band limit [Hz] (default: the wavemaker's f_min).
+    /// Lower band limit \[Hz\] (default: the wavemaker's f_min).
     pub f_lo: Option<f64>,
-    /// Upper band limit [Hz] (default: the wavemaker's f_max).
+    /// Upper band limit \[Hz\] (default: the wavemaker's f_max).
     pub f_hi: Option<f64>,
-    /// Welch segment [s] (default: max(window/8, 8 Tp)).
+    /// Welch segment \[s\] (default: max(window/8, 8 Tp)).
     pub segment: Option<f64>,
     /// Incident-height arrays, gauge → the gauges separated over.
     pub arrays: BTreeMap<String, Vec<String>>,
@@ -82,7 +82,7 @@ impl Series {
 pub struct GaugeInfo {
     /// Name (column of gauges.csv).
     pub name: String,
-    /// Position [m] (`None` if an override computes it).
+    /// Position \[m\] (`None` if an override computes it).
     pub x: Option<f64>,
     /// A velocity probe (columns `name_u`, `name_w`) or a drag-power gauge, not an elevation
     /// gauge.

@@ -2,7 +2,7 @@
 //! gauge record) into the numbers a check compares. Every definition is one call into the module
 //! that owns it:
 //!
-//! * spectra: [`crate::analysis::welch`] (Welch 1967, as `scipy.signal.welch`: periodic Hann, 50 %
+//! * spectra: [`crate::analysis::welch`](mod@crate::analysis::welch) (Welch 1967, as `scipy.signal.welch`: periodic Hann, 50 %
 //!   overlap, constant detrend per segment, density scaling) over the analysis window, segments
 //!   of `segment` seconds; [`SpectralStats`] over the band (`Hm0 = 4√m0`; `Tp` = 1/f of the
 //!   discrete peak bin);
@@ -80,7 +80,7 @@ impl Ctx<'_> {
         )
     }
 
-    /// The spectral band `[lo, hi]` [Hz]: the analysis' limits, else the wavemaker's band
+    /// The spectral band `[lo, hi]` \[Hz\]: the analysis' limits, else the wavemaker's band
     /// (irregular), else 0.5 and 3 times the wave frequency.
     pub fn band(&self, r: &RunResult) -> (f64, f64) {
         let fp = 1.0 / target_period(r);
@@ -94,7 +94,7 @@ impl Ctx<'_> {
         )
     }
 
-    /// The Welch segment [s]: the analysis' `segment`, else max(window/8, 8 target periods).
+    /// The Welch segment \[s\]: the analysis' `segment`, else max(window/8, 8 target periods).
     pub fn segment(&self, r: &RunResult) -> f64 {
         let (t0, t1) = self.window(r);
         self.analysis

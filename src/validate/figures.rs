@@ -202,9 +202,9 @@ pub struct HeightReference {
     pub run: String,
     /// The measure the check reads.
     pub measure: Measure,
-    /// Gauge position [m].
+    /// Gauge position \[m\].
     pub x: f64,
-    /// The reference [m].
+    /// The reference \[m\].
     pub value: f64,
     /// What the tolerance allows.
     pub allowed: (Option<f64>, Option<f64>),
@@ -215,7 +215,7 @@ pub struct HeightReference {
 pub struct Heights {
     /// The panels (groups without a run that reads the measure are left out).
     pub panels: Vec<plot::HeightsPanel>,
-    /// The x axis's end [m]: a metre past the farthest gauge or canopy end (at most the flume).
+    /// The x axis's end \[m\]: a metre past the farthest gauge or canopy end (at most the flume).
     pub x_max: f64,
     /// The distinct analysis windows of the runs drawn.
     pub windows: Vec<(f64, f64)>,

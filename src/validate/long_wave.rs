@@ -44,7 +44,7 @@ fn below(mut lines: Lines, f_cut: f64, t: &[f64]) -> Vec<f64> {
 }
 
 /// The wavemaker target's bound long wave at `x`, below `f_cut`, phase-resolved at the times `t`
-/// [s] on the simulation's clock. It is the steady target: meaningful after the ramp plus the
+/// \[s\] on the simulation's clock. It is the steady target: meaningful after the ramp plus the
 /// travel time to `x`. Subtracted from a record it leaves the free (spurious) long wave plus
 /// whatever else is below `f_cut` (reflections).
 pub fn target_series(case: &Case, x: f64, f_cut: f64, t: &[f64]) -> Result<Vec<f64>, String> {
@@ -97,7 +97,7 @@ pub fn local_series(
     Ok(below(elevation_lines(&local, 0.0, filter), f_cut, t))
 }
 
-/// Variance [m²] of the target's bound long wave below the band's `f_min` at `x`: a line
+/// Variance \[m²\] of the target's bound long wave below the band's `f_min` at `x`: a line
 /// `Re B e^{iωt}` contributes `|B|²/2`. The target is periodic with the repeat period, so this
 /// is its variance over any whole repeat period.
 pub fn target_variance(case: &Case, x: f64) -> Result<f64, String> {
@@ -112,7 +112,7 @@ pub fn target_variance(case: &Case, x: f64) -> Result<f64, String> {
         .sum())
 }
 
-/// Incident-wave variance [m²] `Σ |Z_I|²/2` over `[f_lo, f_hi]` Hz of records `eta[p]` (equal
+/// Incident-wave variance \[m²\] `Σ |Z_I|²/2` over `[f_lo, f_hi]` Hz of records `eta[p]` (equal
 /// lengths, `fs` Hz) at gauges `x[p]` in depth `depth`, each record's mean removed first: the
 /// least-squares separation of [`crate::analysis::reflection::separate`] (Goda & Suzuki 1976 for
 /// two gauges, Mansard & Funke 1980 for three), which skips ill-conditioned bins.

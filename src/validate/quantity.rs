@@ -27,13 +27,13 @@ impl Gauges {
 /// An extracted quantity (`kind = …` in `checks.toml`; `validation/README.md` defines each).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Quantity {
-    /// Spectral Hm0 = 4√m0 over the analysis band [m].
+    /// Spectral Hm0 = 4√m0 over the analysis band \[m\].
     Hm0 { run: String, at: Gauges },
-    /// Peak period 1/f of the discrete Welch peak in the band [s].
+    /// Peak period 1/f of the discrete Welch peak in the band \[s\].
     Tp { run: String, at: Gauges },
-    /// Zero-down-crossing Hrms [m].
+    /// Zero-down-crossing Hrms \[m\].
     Hrms { run: String, at: Gauges },
-    /// Zero-down-crossing H1/3 [m].
+    /// Zero-down-crossing H1/3 \[m\].
     H13 { run: String, at: Gauges },
     /// Goda & Suzuki (1976) reflection coefficient of two gauges.
     Kr { run: String, pair: [String; 2] },
@@ -53,16 +53,16 @@ pub enum Quantity {
         normalise: Option<String>,
         height: Height,
     },
-    /// Elevation variance of the bins `0 < f ≤ f_cut` [m²].
+    /// Elevation variance of the bins `0 < f ≤ f_cut` \[m²\].
     LowFreqVariance { run: String, at: Gauges, f_cut: f64 },
-    /// Variance below `f_cut` [m²] of the record minus the phase-resolved bound long wave.
+    /// Variance below `f_cut` \[m²\] of the record minus the phase-resolved bound long wave.
     FreeLongWaveVariance {
         run: String,
         at: Gauges,
         f_cut: f64,
         bound: BoundWave,
     },
-    /// Variance below `f_cut` [m²] of the incident free long wave separated over `gauges`.
+    /// Variance below `f_cut` \[m²\] of the incident free long wave separated over `gauges`.
     IncidentFreeLongWaveVariance {
         run: String,
         gauges: Vec<String>,
@@ -70,9 +70,9 @@ pub enum Quantity {
         f_lo: Option<f64>,
         bound: BoundWave,
     },
-    /// Height 2a₁ of the first harmonic of a regular wave [m].
+    /// Height 2a₁ of the first harmonic of a regular wave \[m\].
     Harmonic1 { run: String, at: Gauges },
-    /// Amplitude of the 2f harmonic of a regular wave [m].
+    /// Amplitude of the 2f harmonic of a regular wave \[m\].
     Harmonic2 { run: String, at: Gauges },
     /// `(max − min)/mean` of the 2f amplitude over `gauges`.
     Harmonic2Spread { run: String, gauges: Vec<String> },
@@ -150,7 +150,7 @@ pub enum Theory {
     /// what a steady nonlinear wave of height H carries in its fundamental (2E₁ < H by the odd
     /// harmonics, 2.3 % at H 0.06 m, T 2 s, h 0.4 m).
     Stream1 { run: String },
-    /// Variance of the wavemaker target's bound long wave at `at` [m²].
+    /// Variance of the wavemaker target's bound long wave at `at` \[m²\].
     BoundLongWave { run: String, at: String },
 }
 

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 /// A gauge record: `time` and one column per gauge column, as `gauges.csv` holds them.
 #[derive(Debug, Clone, Default)]
 pub struct GaugeRecord {
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub time: Vec<f64>,
     /// Columns by name.
     pub columns: BTreeMap<String, Vec<f64>>,

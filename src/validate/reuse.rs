@@ -8,7 +8,7 @@ use crate::sph::RunSummary;
 use std::path::Path;
 
 /// Whether `dir` holds a finished run of exactly `text` whose vegetation is current
-/// ([`same_vegetation`]); `base` resolves relative paths of the case.
+/// (`same_vegetation`); `base` resolves relative paths of the case.
 pub fn reusable(dir: &Path, text: &str, base: &Path) -> bool {
     std::fs::read_to_string(dir.join("case.toml")).is_ok_and(|t| t == text)
         && dir.join("gauges.csv").is_file()

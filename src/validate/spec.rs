@@ -129,19 +129,19 @@ fn default_base() -> String {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AnalysisFile {
-    /// Discard the record before this time [s] (ramp + travel to the last gauge).
+    /// Discard the record before this time \[s\] (ramp + travel to the last gauge).
     #[serde(default)]
     pub t_start: Option<f64>,
-    /// Discard the record after this time [s].
+    /// Discard the record after this time \[s\].
     #[serde(default)]
     pub t_end: Option<f64>,
-    /// Lower band limit for spectral quantities [Hz] (default: the wavemaker's f_min).
+    /// Lower band limit for spectral quantities \[Hz\] (default: the wavemaker's f_min).
     #[serde(default)]
     pub f_lo: Option<f64>,
-    /// Upper band limit [Hz] (default: the wavemaker's f_max).
+    /// Upper band limit \[Hz\] (default: the wavemaker's f_max).
     #[serde(default)]
     pub f_hi: Option<f64>,
-    /// Welch segment length [s] (default: max(window/8, 8 peak periods)).
+    /// Welch segment length \[s\] (default: max(window/8, 8 peak periods)).
     #[serde(default)]
     pub segment: Option<f64>,
     /// Gauge arrays for `height = "incident"`: the gauge a height is asked at → the gauges
@@ -260,9 +260,9 @@ impl<'de> Deserialize<'de> for GaugeList {
 pub enum GaugeAt {
     /// A gauge name.
     Name(String),
-    /// The gauge at `x` [m] from gauge `from`.
+    /// The gauge at `x` \[m\] from gauge `from`.
     Offset {
-        /// Distance [m] (a number, or a number's text from a `for_each` row).
+        /// Distance \[m\] (a number, or a number's text from a `for_each` row).
         x: f64,
         /// The gauge it is measured from.
         from: String,
@@ -336,17 +336,17 @@ pub enum BoundWave {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum QuantityFile {
-    /// Spectral Hm0 = 4√m0 over the analysis band [m].
+    /// Spectral Hm0 = 4√m0 over the analysis band \[m\].
     Hm0(OneGaugeFile),
-    /// Peak period 1/f_peak of the Welch spectrum [s].
+    /// Peak period 1/f_peak of the Welch spectrum \[s\].
     Tp(OneGaugeFile),
-    /// Zero-down-crossing Hrms [m].
+    /// Zero-down-crossing Hrms \[m\].
     Hrms(OneGaugeFile),
-    /// Zero-down-crossing H1/3 [m].
+    /// Zero-down-crossing H1/3 \[m\].
     H13(OneGaugeFile),
-    /// Height 2a₁ of the first harmonic of a regular wave [m].
+    /// Height 2a₁ of the first harmonic of a regular wave \[m\].
     Harmonic1(OneGaugeFile),
-    /// Amplitude of the 2f harmonic of a regular wave [m].
+    /// Amplitude of the 2f harmonic of a regular wave \[m\].
     Harmonic2(OneGaugeFile),
     /// Goda–Suzuki reflection coefficient from two gauges.
     Kr(GaugesFile),
@@ -356,11 +356,11 @@ pub enum QuantityFile {
     DecayBeta(DecayFile),
     /// `1 − H(to)/H(from)`, optionally divided by the same ratio of the `normalise` run.
     Attenuation(AttenuationFile),
-    /// Elevation variance below `f_cut` [m²].
+    /// Elevation variance below `f_cut` \[m²\].
     LowFreqVariance(LowFreqFile),
-    /// Variance below `f_cut` [m²] of the record minus the bound long wave.
+    /// Variance below `f_cut` \[m²\] of the record minus the bound long wave.
     FreeLongWaveVariance(LowFreqFile),
-    /// Variance [m²] below `f_cut` of the incident free long wave over the gauges.
+    /// Variance \[m²\] below `f_cut` of the incident free long wave over the gauges.
     IncidentFreeLongWaveVariance(IncidentFile),
     /// Ratio of two quantities.
     Ratio(RatioFile),
@@ -438,7 +438,7 @@ pub struct LowFreqFile {
     /// Gauges the quantity is averaged over.
     #[serde(default)]
     pub mean_over: Option<GaugeList>,
-    /// Upper frequency [Hz].
+    /// Upper frequency \[Hz\].
     pub f_cut: f64,
     /// `free_long_wave_variance` only: which bound wave is subtracted (default the target's).
     #[serde(default)]
@@ -453,9 +453,9 @@ pub struct IncidentFile {
     pub run: String,
     /// The gauges separated over.
     pub gauges: GaugeList,
-    /// Upper frequency [Hz].
+    /// Upper frequency \[Hz\].
     pub f_cut: f64,
-    /// Lower frequency [Hz] (default: the lowest bin the separation accepts).
+    /// Lower frequency \[Hz\] (default: the lowest bin the separation accepts).
     #[serde(default)]
     pub f_lo: Option<f64>,
     /// Which bound wave is subtracted.
@@ -571,7 +571,7 @@ pub enum TheoryFile {
     /// The first-harmonic height 2E₁ of Fenton's (1988) stream-function wave of the target
     /// height.
     Stream1 { run: String },
-    /// Variance of the bound long wave of the wavemaker target `at` the gauge [m²].
+    /// Variance of the bound long wave of the wavemaker target `at` the gauge \[m²\].
     BoundLongWave { run: String, at: GaugeAt },
 }
 

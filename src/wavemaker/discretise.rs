@@ -31,7 +31,7 @@ use std::f64::consts::PI;
 pub enum Resolution {
     /// N components over `[f_min, f_max)`.
     Components(usize),
-    /// Repeat period T_r [s]: Δf = 1/T_r.
+    /// Repeat period T_r \[s\]: Δf = 1/T_r.
     RepeatPeriod(f64),
 }
 
@@ -49,23 +49,23 @@ pub enum Amplitudes {
 /// The first-order target elevation is `η₁(x, t) = Σ a cos(ωt − kx + θ)` (`docs/wave-theory.md` §1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Components {
-    /// Grid spacing Δf [Hz]; the signal repeats after `1/Δf`.
+    /// Grid spacing Δf \[Hz\]; the signal repeats after `1/Δf`.
     pub df: f64,
     /// Grid index of each component (`f = j Δf`).
     pub j: Vec<usize>,
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub f: Vec<f64>,
     /// Angular frequencies [rad/s].
     pub omega: Vec<f64>,
-    /// Amplitudes [m].
+    /// Amplitudes \[m\].
     pub a: Vec<f64>,
-    /// Phases [rad].
+    /// Phases \[rad\].
     pub theta: Vec<f64>,
     /// Wavenumbers [1/m].
     pub k: Vec<f64>,
     /// Biésel ratios H/S = c(kh).
     pub c: Vec<f64>,
-    /// Still-water depth [m].
+    /// Still-water depth \[m\].
     pub depth: f64,
 }
 
@@ -105,7 +105,7 @@ impl Components {
         self.j.is_empty()
     }
 
-    /// Repeat period `1/Δf` [s].
+    /// Repeat period `1/Δf` \[s\].
     pub fn repeat_period(&self) -> f64 {
         1.0 / self.df
     }

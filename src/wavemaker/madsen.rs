@@ -19,9 +19,9 @@ pub const URSELL_LIMIT: f64 = 8.0 * PI * PI / 3.0;
 /// Madsen (1971) regular second-order piston quantities.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Madsen {
-    /// First-order stroke `S₀ = H/m₁` (peak to peak) [m].
+    /// First-order stroke `S₀ = H/m₁` (peak to peak) \[m\].
     pub stroke: f64,
-    /// Second-harmonic amplitude `o₂` [m] (signed: `X₂ = o₂ sin(2ωt + 2δ)`).
+    /// Second-harmonic amplitude `o₂` \[m\] (signed: `X₂ = o₂ sin(2ωt + 2δ)`).
     pub second_harmonic: f64,
     /// Ursell number `H L²/h³`.
     pub ursell: f64,
@@ -33,7 +33,7 @@ pub struct Madsen {
     pub biesel: f64,
 }
 
-/// Madsen (1971) quantities for wave height `height` [m], period `period` [s], depth `depth` [m].
+/// Madsen (1971) quantities for wave height `height` \[m\], period `period` \[s\], depth `depth` \[m\].
 pub fn madsen(height: f64, period: f64, depth: f64) -> Madsen {
     let d = Dispersion::from_period(period, depth);
     let kh = d.kh;

@@ -34,11 +34,11 @@ pub enum PaddleError {
     /// The stroke exceeds `wavemaker.max_stroke`.
     #[error("paddle stroke max |X| = {max:.6} m (at t = {t:.3} s) exceeds wavemaker.max_stroke = {limit} m")]
     Stroke {
-        /// Largest |X| found [m].
+        /// Largest |X| found \[m\].
         max: f64,
-        /// Where [s].
+        /// Where \[s\].
         t: f64,
-        /// The limit [m].
+        /// The limit \[m\].
         limit: f64,
     },
     /// The velocity exceeds `wavemaker.max_velocity`.
@@ -46,7 +46,7 @@ pub enum PaddleError {
     Velocity {
         /// Largest |Ẋ| found [m/s].
         max: f64,
-        /// Where [s].
+        /// Where \[s\].
         t: f64,
         /// The limit [m/s].
         limit: f64,
@@ -82,7 +82,7 @@ pub(crate) fn ramp(t: f64, tr: f64) -> (f64, f64) {
 }
 
 impl Paddle {
-    /// Build the paddle motion for a validated wavemaker in still-water depth `depth` [m], valid
+    /// Build the paddle motion for a validated wavemaker in still-water depth `depth` \[m\], valid
     /// for t in [0, duration]; checks `max_stroke` / `max_velocity` (module doc).
     pub fn new(wm: &Wavemaker, depth: f64, duration: f64) -> Result<Paddle, PaddleError> {
         crate::case::check_positive("flume.depth", depth)?;
@@ -186,7 +186,7 @@ impl Paddle {
         (r * x, r * v + dr * x)
     }
 
-    /// X(t) [m]: X(0) = 0, ramped, no drift of the mean.
+    /// X(t) \[m\]: X(0) = 0, ramped, no drift of the mean.
     #[inline]
     pub fn position(&self, t: f64) -> f64 {
         self.position_velocity(t).0
@@ -227,12 +227,12 @@ impl Paddle {
         &self.components
     }
 
-    /// Repeat period T_r = 1/Δf [s].
+    /// Repeat period T_r = 1/Δf \[s\].
     pub fn repeat_period(&self) -> f64 {
         self.components.repeat_period()
     }
 
-    /// Ramp duration [s].
+    /// Ramp duration \[s\].
     pub fn ramp_duration(&self) -> f64 {
         self.ramp
     }
@@ -247,7 +247,7 @@ impl Paddle {
         self.max_velocity
     }
 
-    /// Upper bound of the interpolation error of the un-ramped X (0 if summed directly) [m].
+    /// Upper bound of the interpolation error of the un-ramped X (0 if summed directly) \[m\].
     pub fn interpolation_error_bound(&self) -> f64 {
         self.total.error_bound()
     }

@@ -79,12 +79,12 @@ pub struct Mode {
     pub k: f64,
     /// Biésel ratio c(kh).
     pub c: f64,
-    /// Still-water depth h [m].
+    /// Still-water depth h \[m\].
     pub depth: f64,
 }
 
 impl Mode {
-    /// Mode of frequency `f` [Hz] in depth `h` [m].
+    /// Mode of frequency `f` \[Hz\] in depth `h` \[m\].
     pub fn new(f: f64, h: f64) -> Self {
         let omega = 2.0 * PI * f;
         let k = wavenumber(omega, h);
@@ -151,7 +151,7 @@ pub fn g_pm(n: Mode, m: Mode, s: f64, h: f64) -> f64 {
         + (wn * wn + wm * wm) / (2.0 * G)
 }
 
-/// F±, G± for the ordered pair (f1, f2) [Hz] in depth `h` [m] (docs/wave-theory.md §7; `meadow theory transfer`).
+/// F±, G± for the ordered pair (f1, f2) \[Hz\] in depth `h` \[m\] (docs/wave-theory.md §7; `meadow theory transfer`).
 pub fn transfer(f1: f64, f2: f64, h: f64) -> Transfer {
     let n = Mode::new(f1, h);
     let m = Mode::new(f2, h);
@@ -169,7 +169,7 @@ pub fn transfer(f1: f64, f2: f64, h: f64) -> Transfer {
 /// Which second-order lines to build.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairFilter {
-    /// Difference-frequency pairs with `|f_n − f_m| < sub_cutoff` [Hz] are left out.
+    /// Difference-frequency pairs with `|f_n − f_m| < sub_cutoff` \[Hz\] are left out.
     pub sub_cutoff: f64,
 }
 

@@ -25,25 +25,25 @@ pub const SIGMA_B: f64 = 0.09;
 /// A target spectrum shape.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Spectrum {
-    /// JONSWAP with significant height `hs` [m], peak period `tp` [s], peak enhancement `gamma`.
+    /// JONSWAP with significant height `hs` \[m\], peak period `tp` \[s\], peak enhancement `gamma`.
     Jonswap {
-        /// Hm0 [m].
+        /// Hm0 \[m\].
         hs: f64,
-        /// Peak period [s].
+        /// Peak period \[s\].
         tp: f64,
         /// Peak enhancement factor γ ≥ 1.
         gamma: f64,
     },
     /// Pierson–Moskowitz (JONSWAP with γ = 1).
     PiersonMoskowitz {
-        /// Hm0 [m].
+        /// Hm0 \[m\].
         hs: f64,
-        /// Peak period [s].
+        /// Peak period \[s\].
         tp: f64,
     },
-    /// A tabulated spectrum: frequencies `f` [Hz] (strictly increasing) and densities `s` [m²/Hz].
+    /// A tabulated spectrum: frequencies `f` \[Hz\] (strictly increasing) and densities `s` [m²/Hz].
     Table {
-        /// Frequencies [Hz].
+        /// Frequencies \[Hz\].
         f: Vec<f64>,
         /// Variance densities [m²/Hz].
         s: Vec<f64>,
@@ -172,7 +172,7 @@ pub fn table_interp(ft: &[f64], s: &[f64], f: f64) -> f64 {
     s0 + (s1 - s0) * (f - f0) / (f1 - f0)
 }
 
-/// Peak frequency of a table (first maximum) [Hz].
+/// Peak frequency of a table (first maximum) \[Hz\].
 pub fn table_peak(ft: &[f64], s: &[f64]) -> f64 {
     let mut best = 0;
     for i in 1..s.len() {

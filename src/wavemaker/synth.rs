@@ -26,7 +26,7 @@ pub const DIRECT_MAX_LINES: usize = 16;
 /// Spectral lines `s(t) = Re Σ_p coef[p] e^{i 2π p df t}`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lines {
-    /// Grid spacing [Hz].
+    /// Grid spacing \[Hz\].
     pub df: f64,
     /// Complex coefficient of line p (dense, index = p).
     pub coef: Vec<Complex64>,
@@ -173,7 +173,7 @@ impl Signal {
         self.bound
     }
 
-    /// Grid step [s] (`None` for direct evaluation).
+    /// Grid step \[s\] (`None` for direct evaluation).
     pub fn grid_step(&self) -> Option<f64> {
         match &self.repr {
             Repr::Direct(_) => None,

@@ -15,7 +15,7 @@ use super::synth::Signal;
 /// First- and second-order target elevation at one position.
 #[derive(Debug, Clone)]
 pub struct Target {
-    /// Position along the flume [m].
+    /// Position along the flume \[m\].
     pub x: f64,
     eta1: Signal,
     eta2: Signal,
@@ -31,12 +31,12 @@ impl Target {
         }
     }
 
-    /// First-order elevation η₁(x, t) [m].
+    /// First-order elevation η₁(x, t) \[m\].
     pub fn eta1(&self, t: f64) -> f64 {
         self.eta1.value(t)
     }
 
-    /// Bound second-order elevation η₂(x, t) [m].
+    /// Bound second-order elevation η₂(x, t) \[m\].
     pub fn eta2(&self, t: f64) -> f64 {
         self.eta2.value(t)
     }

@@ -12,19 +12,19 @@ pub struct Args {
     /// jadhav2013, garzon2019, moller2014, cshore-universal.
     #[arg(long)]
     pub relation: String,
-    /// Water depth h [m] (> 0).
+    /// Water depth h \[m\] (> 0).
     #[arg(long)]
     pub depth: f64,
-    /// Representative wave period [s] (> 0).
+    /// Representative wave period \[s\] (> 0).
     #[arg(long)]
     pub period: f64,
-    /// Wave height [m]: Hrms for random waves, H for regular waves.
+    /// Wave height \[m\]: Hrms for random waves, H for regular waves.
     #[arg(long)]
     pub height: f64,
-    /// Stem (blade) frontal width b [m].
+    /// Stem (blade) frontal width b \[m\].
     #[arg(long)]
     pub b: f64,
-    /// Canopy height l_v above the bed [m].
+    /// Canopy height l_v above the bed \[m\].
     #[arg(long)]
     pub lv: f64,
     /// Stem density N [stems/m²] (reported only).

@@ -8,10 +8,10 @@ use std::process::ExitCode;
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Still-water depth h [m] (> 0).
+    /// Still-water depth h \[m\] (> 0).
     #[arg(long)]
     pub depth: f64,
-    /// Wave period T [s] (> 0).
+    /// Wave period T \[s\] (> 0).
     #[arg(long)]
     pub period: f64,
     /// Print JSON: {"k", "wavelength", "celerity", "group_velocity", "kh", "biesel"}.

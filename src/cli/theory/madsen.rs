@@ -8,13 +8,13 @@ use std::process::ExitCode;
 /// Arguments of `meadow theory madsen`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Wave height H [m].
+    /// Wave height H \[m\].
     #[arg(long)]
     pub height: f64,
-    /// Wave period T [s].
+    /// Wave period T \[s\].
     #[arg(long)]
     pub period: f64,
-    /// Still-water depth h [m].
+    /// Still-water depth h \[m\].
     #[arg(long)]
     pub depth: f64,
     /// Print JSON (keys stroke, second_harmonic, ursell, valid, kh, biesel).

@@ -24,13 +24,13 @@ pub enum CurrentKind {
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Crest-to-trough wave height H [m] (> 0, below the highest steady wave).
+    /// Crest-to-trough wave height H \[m\] (> 0, below the highest steady wave).
     #[arg(long)]
     pub height: f64,
-    /// Wave period T [s] in the fixed frame (> 0).
+    /// Wave period T \[s\] in the fixed frame (> 0).
     #[arg(long)]
     pub period: f64,
-    /// Still-water depth h [m] (> 0).
+    /// Still-water depth h \[m\] (> 0).
     #[arg(long)]
     pub depth: f64,
     /// Which mean current is prescribed.
@@ -42,11 +42,11 @@ pub struct Args {
     /// Number of Fourier modes N (4–128).
     #[arg(long, default_value_t = 24)]
     pub modes: usize,
-    /// Levels z [m] (up from the still-water level, bed at −depth; comma-separated) at which to
+    /// Levels z \[m\] (up from the still-water level, bed at −depth; comma-separated) at which to
     /// give the velocity harmonics.
     #[arg(long, value_delimiter = ',')]
     pub z: Vec<f64>,
-    /// Canopy height above the bed [m]: with --cd and --a, the decay factor against Dalrymple.
+    /// Canopy height above the bed \[m\]: with --cd and --a, the decay factor against Dalrymple.
     #[arg(long)]
     pub canopy: Option<f64>,
     /// Bulk drag coefficient of the canopy.

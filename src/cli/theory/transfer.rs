@@ -9,13 +9,13 @@ use std::process::ExitCode;
 /// Arguments of `meadow theory transfer`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Still-water depth h [m].
+    /// Still-water depth h \[m\].
     #[arg(long)]
     pub depth: f64,
-    /// First frequency f_n [Hz].
+    /// First frequency f_n \[Hz\].
     #[arg(long)]
     pub f1: f64,
-    /// Second frequency f_m [Hz].
+    /// Second frequency f_m \[Hz\].
     #[arg(long)]
     pub f2: f64,
     /// Print JSON (keys f_plus, f_minus, g_plus, g_minus).

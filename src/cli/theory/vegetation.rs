@@ -12,13 +12,13 @@ pub struct Args {
     /// --height = Hrms0).
     #[arg(long)]
     pub model: String,
-    /// Water depth h [m] (> 0).
+    /// Water depth h \[m\] (> 0).
     #[arg(long)]
     pub depth: f64,
-    /// Wave period T [s] (> 0; for random waves the representative period).
+    /// Wave period T \[s\] (> 0; for random waves the representative period).
     #[arg(long)]
     pub period: f64,
-    /// Height at the leading edge [m]: H0 (dalrymple1984) or Hrms0 (mendez-losada2004).
+    /// Height at the leading edge \[m\]: H0 (dalrymple1984) or Hrms0 (mendez-losada2004).
     #[arg(long)]
     pub height: f64,
     /// Bulk drag coefficient Cd (> 0).
@@ -27,10 +27,10 @@ pub struct Args {
     /// Frontal area per unit volume a = N b [1/m] (> 0).
     #[arg(long)]
     pub a: f64,
-    /// Canopy height l above the bed [m] (> 0; l >= h is emergent and clipped to h).
+    /// Canopy height l above the bed \[m\] (> 0; l >= h is emergent and clipped to h).
     #[arg(long)]
     pub canopy: f64,
-    /// Distance into the canopy for height_at_x [m] (>= 0).
+    /// Distance into the canopy for height_at_x \[m\] (>= 0).
     #[arg(long, default_value_t = 0.0)]
     pub x: f64,
     /// Print JSON: {"model", "k", "kh", "alpha" | "beta", "height_at_x", "x", "emergent"}.
