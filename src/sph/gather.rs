@@ -1013,7 +1013,7 @@ mod tests {
     /// The sums [`gather_avx2`] gives (blocks of four through [`Pair::add4`], the fluid terms in
     /// AVX2 lanes) are bit for bit those of [`gather_plain`], for the fluid–fluid terms with the
     /// free-surface band and shifting on and off, the fluid–wall terms and the ghost sums; over
-    /// ranges of every length modulo four.
+    /// ranges of every length modulo four; and [`gather_columns`] over several columns.
     #[test]
     fn avx2_gather_equals_the_plain_loop_bit_for_bit() {
         #[cfg(target_arch = "x86_64")]
@@ -1094,6 +1094,21 @@ mod tests {
                             unsafe { gather_avx2(&g, &mut v, r.clone()) };
                             assert_eq!(format!("{:?}", p.s), format!("{:?}", v.s));
                         }
+                        // Several columns at once (boundary then fluid range per column, some
+                        // empty), as the force pass calls it.
+                        let cols = [(0..9, 9..70), (70..70, 70..131), (131..134, 134..203)];
+                        let mut p = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                        let mut v = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                        for (rw, rf) in &cols {
+                            gather_plain(&fw, &mut p, rw.clone());
+                            gather_plain(&ff, &mut p, rf.clone());
+                        }
+                        gather_columns(&fw, &ff, &mut v, &cols);
+                        let bits = |o: &FluidOut| {
+                            [o.ax, o.az, o.drho, o.visc, o.gcx, o.gcz, o.divr, o.ddif]
+                                .map(f64::to_bits)
+                        };
+                        assert_eq!(bits(&p.o), bits(&v.o), "columns: seed {seed} a {a}");
                     }
                 }
             }
