@@ -4,7 +4,7 @@
 //! coefh 2.0, coefsound 10, ~8,000 particles) likewise. `meadow bench --dp 0.02|0.01` and
 //! `meadow bench --preset validation` give the full 2 s figures (particle-steps per second).
 use meadow::case::Case;
-use meadow::sph::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
+use meadow::run::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
 
 fn main() {
     divan::main();

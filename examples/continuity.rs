@@ -50,7 +50,7 @@ fn main() {
         .unwrap()
         .validate("continuity")
         .unwrap();
-    let mut sim = meadow::sph::simulation_for(&case).unwrap();
+    let mut sim = meadow::run::simulation_for(&case).unwrap();
     let band = 2.0 * dp;
     let levels: Vec<f64> = (0..40).map(|i| (i as f64 + 0.5) * depth / 40.0).collect();
     let (mut ts, mut e_swl, mut e_col, mut e_gauge, mut q_par, mut q_gauge) =
@@ -70,15 +70,15 @@ fn main() {
             }
             let w = 2.0 * band;
             ts.push(sim.clock.t);
-            e_swl.push(elevation_with(&sim, x0, 0.0, depth));
+            e_swl.push(elevation_with(&sim.view(), x0, 0.0, depth));
             e_col.push(vol / w - depth);
-            e_gauge.push(column_elevation_with(&sim, x0, 0.0, depth));
+            e_gauge.push(column_elevation_with(&sim.view(), x0, 0.0, depth));
             q_par.push(flux / w);
             // Shepard velocity integrated from the bed to the SWL (midpoint rule, 40 levels).
             let qg: f64 = levels
                 .iter()
                 .map(|&z| {
-                    let u = velocity(&sim, x0, z).0;
+                    let u = velocity(&sim.view(), x0, z).0;
                     if u.is_finite() {
                         u
                     } else {

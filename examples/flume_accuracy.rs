@@ -14,7 +14,7 @@
 //! `num` is pasted into the case's `[numerics]` section (`;` separates lines); `coefsound`
 //! defaults to 10 (the validation numerics).
 use meadow::case::CaseFile;
-use meadow::sph::{run_case, RunOptions};
+use meadow::run::{run_case, RunOptions};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 

@@ -4,11 +4,11 @@
 //! regular waves (long, `#[ignore]`).
 use meadow::case::flume::{BoundaryModel, Flume, Numerics, Slip};
 use meadow::case::CaseFile;
+use meadow::run::{run_case, RunOptions};
 use meadow::sph::integrator::Simulation;
 use meadow::sph::kernel::Wendland;
 use meadow::sph::neighbours::{neighbours_cell_list, neighbours_naive};
 use meadow::sph::particles::FluidRegion;
-use meadow::sph::{run_case, RunOptions};
 use meadow::G;
 use rand::{Rng, SeedableRng};
 
@@ -351,7 +351,7 @@ fn one_and_two_threads_are_bitwise_equal() {
     let case = small_wave_case(1.0);
     let run = |n: usize| {
         pool(n).install(|| {
-            let mut sim = meadow::sph::simulation_for(&case).unwrap();
+            let mut sim = meadow::run::simulation_for(&case).unwrap();
             for _ in 0..300 {
                 sim.step().unwrap();
             }
@@ -382,7 +382,7 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
     case.numerics.shifting = 2.0;
     let run = |c: &meadow::case::Case, n: usize| {
         pool(n).install(|| {
-            let mut sim = meadow::sph::simulation_for(c).unwrap();
+            let mut sim = meadow::run::simulation_for(c).unwrap();
             let m0 = sim.fluid_mass();
             for _ in 0..300 {
                 sim.step().unwrap();
@@ -504,17 +504,53 @@ fn run_case_writes_all_outputs() {
     ] {
         assert!(json.get(key).is_some(), "summary.json lacks {key}");
     }
+    // The stages of the step loop: disjoint parts of what wall_seconds times; no absorption here,
+    // and the snapshots were written.
+    let stages = &json["stage_seconds"];
+    let names = [
+        "prepare",
+        "absorption",
+        "gauges",
+        "advance",
+        "snapshots",
+        "checkpoints",
+    ];
+    let secs: Vec<f64> = names.iter().map(|n| stages[n].as_f64().unwrap()).collect();
+    assert!(secs.iter().all(|&s| s >= 0.0), "{stages}");
+    let wall = json["wall_seconds"].as_f64().unwrap();
+    assert!(secs.iter().sum::<f64>() <= wall, "{stages} vs {wall} s");
+    assert!(secs[0] > 0.0 && secs[3] > 0.0 && secs[4] > 0.0, "{stages}");
+    assert_eq!((secs[1], secs[5]), (0.0, 0.0), "{stages}");
     let pvd = std::fs::read_to_string(dir.path().join("snapshots.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 3, "t = 0, 0.05, 0.1");
     assert!(dir.path().join("vtu/snap_00002.vtu").exists());
     assert!(dir.path().join("png/snap_00001.png").exists());
 }
 
+/// The gauges' view of the particles refuses a stale cell list: after `advance` (which moves the
+/// particles past the last sort) `Simulation::view` panics; after `refresh_cells` it serves, and
+/// reads as after `prepare` (both sort the same positions).
+#[test]
+fn view_refuses_a_stale_cell_list() {
+    let case = small_wave_case(0.1);
+    let mut sim = meadow::run::simulation_for(&case).unwrap();
+    sim.step().unwrap();
+    let stale = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        sim.view();
+    }));
+    assert!(stale.is_err());
+    sim.refresh_cells();
+    let a = meadow::sph::gauges::elevation(&sim.view(), &case.flume, 0.5);
+    sim.prepare();
+    let b = meadow::sph::gauges::elevation(&sim.view(), &case.flume, 0.5);
+    assert_eq!(a.to_bits(), b.to_bits());
+}
+
 /// A NaN stops the run with the time, the particle, its position and the cause.
 #[test]
 fn nan_stops_the_run_naming_particle_and_cause() {
     let case = small_wave_case(0.1);
-    let mut sim = meadow::sph::simulation_for(&case).unwrap();
+    let mut sim = meadow::run::simulation_for(&case).unwrap();
     sim.step().unwrap();
     let i = sim.p.nb + 10;
     sim.p.w[i] = f64::NAN;
@@ -522,7 +558,7 @@ fn nan_stops_the_run_naming_particle_and_cause() {
     let e = sim.check().unwrap_err();
     assert_eq!(e.particle, id);
     assert!(e.cause.contains("NaN"), "{}", e.cause);
-    let msg = meadow::sph::RunError::from(e).to_string();
+    let msg = meadow::run::RunError::from(e).to_string();
     assert!(
         msg.contains("t = ") && msg.contains(&format!("particle {id}")),
         "{msg}"
@@ -682,7 +718,7 @@ fn default_and_bench_cases_validate() {
     // the full validation tier's resolution, and nothing the limits warn of
     assert!(c.flume.depth / c.particles.dp >= 12.0 - 1e-9);
     assert!(c.warnings.is_empty(), "{:?}", c.warnings);
-    let b = meadow::sph::bench_case(0.02).unwrap();
+    let b = meadow::run::bench_case(0.02).unwrap();
     assert_eq!(
         (b.flume.length, b.flume.depth, b.particles.dp),
         (10.0, 0.5, 0.02)
@@ -706,9 +742,9 @@ fn default_and_bench_cases_validate() {
 /// coefsound 10), at h/dp 12.
 #[test]
 fn validation_bench_case_has_the_validation_numerics() {
-    let b = meadow::sph::validation_bench_case(meadow::sph::VALIDATION_BENCH_DP).unwrap();
+    let b = meadow::run::validation_bench_case(meadow::run::VALIDATION_BENCH_DP).unwrap();
     let defaults = CaseFile::from_toml(
-        &meadow::sph::run::VALIDATION_BENCH_CASE
+        &meadow::run::VALIDATION_BENCH_CASE
             .replace("DP", "0.02")
             .replace("coefsound = 10.0", "")
             .replace("boundary = \"mdbc\"", "")
@@ -779,11 +815,11 @@ fn swl_gauge_reads_flat_lattice_surface() {
     );
     sim.refresh_cells();
     for x in [0.1, 0.2537, 0.5, 0.77] {
-        let e = meadow::sph::gauges::elevation(&sim, &f, x);
+        let e = meadow::sph::gauges::elevation(&sim.view(), &f, x);
         assert!(e.abs() < 0.02 * dp, "x = {x}: η = {e} m");
         // The mass column: the lattice's columns of depth/dp particles, dp² each, spaced dp.
         if x >= 4.0 * sim.par.h && f.length - x >= 4.0 * sim.par.h {
-            let c = meadow::sph::gauges::column_elevation(&sim, &f, x);
+            let c = meadow::sph::gauges::column_elevation(&sim.view(), &f, x);
             assert!(c.abs() < 0.02 * dp, "x = {x}: column η = {c} m");
         }
     }
@@ -818,7 +854,7 @@ fn swl_gauge_reads_sinusoidal_surface() {
     let (mut c, mut worst) = (0.0, 0.0_f64);
     for i in 0..n {
         let x = 0.3 + lam * i as f64 / n as f64;
-        let e = meadow::sph::gauges::elevation(&sim, &f, x);
+        let e = meadow::sph::gauges::elevation(&sim.view(), &f, x);
         worst = worst.max((e - eta(x)).abs());
         c += e * (2.0 * std::f64::consts::PI * x / lam).cos();
     }
@@ -871,7 +907,7 @@ fn surge_front_is_material_edge_not_spray() {
     };
     let mut sim = Simulation::new(&f, dp, 3, &Numerics::default(), region, None, 0.0);
     sim.refresh_cells();
-    let x = meadow::sph::gauges::front(&sim, 0.0, 2.0 * l);
+    let x = meadow::sph::gauges::front(&sim.view(), 0.0, 2.0 * l);
     assert!((x - l).abs() < 0.05 * dp, "front {x} vs {l}");
     // Throw the top particle of the front column 5 dp ahead, onto the bed.
     let nb = sim.p.nb;
@@ -885,7 +921,7 @@ fn surge_front_is_material_edge_not_spray() {
     sim.p.x[i] = l + 5.0 * dp;
     sim.p.z[i] = 0.5 * dp;
     sim.refresh_cells();
-    let y = meadow::sph::gauges::front(&sim, 0.0, 2.0 * l);
+    let y = meadow::sph::gauges::front(&sim.view(), 0.0, 2.0 * l);
     assert!((y - l).abs() < 0.05 * dp, "front with spray {y} vs {l}");
 }
 
@@ -898,7 +934,7 @@ fn canopy_outline_follows_the_bed() {
                 [wavemaker]\nkind=\"regular\"\nheight=0.1\nperiod=1\n\
                 [[vegetation]]\nx_start = 3\nx_end = 5\nheight = 0.2\nn = 100\nb = 0.01\ncd = 1.0";
     let c = CaseFile::from_toml(text).unwrap().validate("t").unwrap();
-    let o = meadow::sph::run::canopy_outlines(&c);
+    let o = meadow::run::outputs::canopy_outlines(&c);
     assert_eq!(o.len(), 1);
     let xs: Vec<f64> = o[0].bed.iter().map(|p| p.0).collect();
     assert_eq!(xs, vec![3.0, 4.0, 5.0]);
@@ -1010,7 +1046,7 @@ fn absorbing_piston_takes_in_the_returning_wave() {
 #[test]
 fn absorption_probe_too_close_is_a_clear_error() {
     let case = small_wave_case_with(0.1, "[wavemaker.absorption]\n        gauge_x = 0.01");
-    let msg = match meadow::sph::simulation_for(&case) {
+    let msg = match meadow::run::simulation_for(&case) {
         Ok(_) => panic!("a probe 1 cm from the piston should be refused"),
         Err(e) => e.to_string(),
     };
@@ -1069,20 +1105,20 @@ fn gauges_read_an_airy_wave_particle_field() {
         }
         2.0 * (c * c + s * s).sqrt() / n as f64
     };
-    let eta = fundamental(&|x| meadow::sph::gauges::elevation(&sim, &f, x));
+    let eta = fundamental(&|x| meadow::sph::gauges::elevation(&sim.view(), &f, x));
     eprintln!(
         "Airy particle field: elevation fundamental {eta:.5} vs a = {a} ({:+.2} %)",
         100.0 * (eta / a - 1.0)
     );
     assert!((eta / a - 1.0).abs() < 0.015, "elevation {eta} vs {a}");
-    let col = fundamental(&|x| meadow::sph::gauges::column_elevation(&sim, &f, x));
+    let col = fundamental(&|x| meadow::sph::gauges::column_elevation(&sim.view(), &f, x));
     eprintln!(
         "  mass column fundamental {col:.5} ({:+.2} %)",
         100.0 * (col / a - 1.0)
     );
     assert!((col / a - 1.0).abs() < 0.015, "column {col} vs {a}");
     for s in [0.02, 0.12, 0.24, 0.30] {
-        let u1 = fundamental(&|x| meadow::sph::gauges::velocity(&sim, x, s).0);
+        let u1 = fundamental(&|x| meadow::sph::gauges::velocity(&sim.view(), x, s).0);
         let airy = a * omega * (k * s).cosh() / skh;
         eprintln!(
             "  u at s = {s}: {u1:.5} vs Airy {airy:.5} ({:+.2} %)",
@@ -1101,14 +1137,14 @@ fn column_gauges_parse_and_read_rest() {
         0.1,
         "[[gauges]]\nname = \"c1\"\nx = 0.9\nkind = \"column\"\n[[gauges]]\nname = \"s1\"\nx = 0.9",
     );
-    let cols = meadow::sph::gauges::columns(&case.gauges);
+    let cols = meadow::run::gauges::columns(&case.gauges);
     assert!(
         cols.contains(&"c1".to_string()) && cols.contains(&"s1".to_string()),
         "{cols:?}"
     );
-    let mut sim = meadow::sph::simulation_for(&case).unwrap();
+    let mut sim = meadow::run::simulation_for(&case).unwrap();
     sim.refresh_cells();
-    let v = meadow::sph::gauges::sample(&sim, &case.flume, &case.gauges);
+    let v = meadow::run::gauges::sample(&sim.view(), &case.flume, &case.gauges);
     let c1 = v[cols.iter().position(|c| c == "c1").unwrap()];
     assert!(
         c1.abs() < 0.02 * case.particles.dp,

@@ -61,9 +61,9 @@ fn number(case: &toml::Value, table: &str, key: &str) -> f64 {
 
 /// A run summary as the solver writes it for the case `toml` (the vegetation report this build
 /// derives; the other numbers are placeholders).
-fn summary_of(toml: &str) -> meadow::sph::RunSummary {
+fn summary_of(toml: &str) -> meadow::run::RunSummary {
     let case = parsed(toml);
-    meadow::sph::RunSummary {
+    meadow::run::RunSummary {
         case: case.name.clone(),
         particles: 0,
         fluid_particles: 0,
@@ -72,6 +72,7 @@ fn summary_of(toml: &str) -> meadow::sph::RunSummary {
         simulated_seconds: case.run.duration,
         wall_seconds: 0.0,
         particle_steps_per_second: 0.0,
+        stage_seconds: Default::default(),
         threads: 1,
         mass_error: 0.0,
         rho_min: 1000.0,

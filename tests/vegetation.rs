@@ -246,11 +246,11 @@ fn thin_canopy_receives_the_drag_work_of_its_flow() {
             .validate("thin_canopy")
             .unwrap();
         let dir = std::env::temp_dir().join(format!("meadow_thin_canopy_{top}"));
-        let opts = meadow::sph::RunOptions {
+        let opts = meadow::run::RunOptions {
             quiet: true,
             ..Default::default()
         };
-        meadow::sph::run_case(&case, &dir, &opts).unwrap();
+        meadow::run::run_case(&case, &dir, &opts).unwrap();
         let (p, f) = mean_drag_power(&dir, "veg", 3.0);
         eprintln!(
             "canopy {top} dp: drag power on particles {p:.4e} W/m, field {f:.4e} W/m, ratio {:.4}",

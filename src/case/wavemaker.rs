@@ -185,7 +185,7 @@ pub struct AbsorptionFile {
 /// shorter ones, whose reflection the damping zone handles. The error's running mean (time
 /// constant τ_m, a first-order high-pass at `1/(2πτ_m)`: waves up to periods of about `2πτ_m`
 /// are absorbed) is taken off first, and a drift term `−X_c/τ` keeps the accumulated correction
-/// stroke `X_c` bounded.
+/// stroke `X_c` bounded. The controller that applies it: [`crate::wavemaker::Absorber`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Absorption {
     /// Probe distance from the piston's rest position [m] (`None`: the flume's default).

@@ -4,7 +4,7 @@
 //! compared with DualSPHysics on; `validation` is ~8,000 particles of regular waves with the
 //! numerics `validation/regular_generation` runs (mDBC free-slip walls, coefh 2.0, coefsound 10).
 use crate::case::Case;
-use crate::sph::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
+use crate::run::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -119,7 +119,7 @@ pub fn measure(
         let mut sim = simulation_for(&case)?;
         let start = Instant::now();
         while sim.clock.t < duration && max_steps.is_none_or(|m| sim.clock.step < m) {
-            sim.step().map_err(crate::sph::RunError::from)?;
+            sim.step().map_err(crate::run::RunError::from)?;
         }
         let wall = start.elapsed().as_secs_f64();
         Ok(BenchResult {

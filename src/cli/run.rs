@@ -1,8 +1,8 @@
 //! `meadow run CASE.toml --out DIR`, `meadow run --default --out DIR`, `meadow run --resume DIR`:
-//! run the SPH flume on a case (see [`meadow::sph::run_case`](crate::sph::run_case)). The case text
+//! run the SPH flume on a case (see [`meadow::run::run_case`](crate::run::run_case)). The case text
 //! is copied to `DIR/case.toml` so that `--resume DIR` needs nothing else.
 use crate::case::CaseFile;
-use crate::sph::{run_case, RunOptions};
+use crate::run::{run_case, RunOptions};
 use anyhow::Context;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,48 +1,8 @@
-//! Restartable run state (bincode): every particle array, the integrator clock, and the run
-//! driver's position (next output index, the gauge sample pending interpolation, the byte length
-//! of `gauges.csv` written so far, snapshot counters). The integrator holds no random state; its
-//! pre-step arrays and forces are recomputed from the particles at the next step, so a resumed
-//! run continues bit for bit.
-use crate::sph::integrator::Clock;
-use crate::sph::particles::Particles;
-use serde::{Deserialize, Serialize};
+//! Restartable state files (bincode), written atomically. What a run's checkpoint holds is the
+//! run driver's ([`crate::run::checkpoint::Checkpoint`]).
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 use std::path::Path;
-
-/// Where the run driver stands.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
-pub struct Driver {
-    /// Index k of the next gauge output time k·interval.
-    pub next_out: u64,
-    /// Gauge values at the step start preceding the next output time, awaiting interpolation.
-    pub pending: Option<(f64, Vec<f64>)>,
-    /// Bytes of `gauges.csv` written (the file is truncated to this on resume).
-    pub gauge_bytes: u64,
-    /// Next VTU index.
-    pub next_vtu: u64,
-    /// Next PNG index.
-    pub next_png: u64,
-    /// VTU files written so far `(t, name)`.
-    pub vtu_files: Vec<(f64, String)>,
-    /// Next checkpoint index.
-    pub next_checkpoint: u64,
-    /// Extreme fluid densities so far.
-    pub rho_min: f64,
-    /// Extreme fluid densities so far.
-    pub rho_max: f64,
-}
-
-/// A checkpoint.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Checkpoint {
-    /// Particles.
-    pub particles: Particles,
-    /// Clock.
-    pub clock: Clock,
-    /// Driver.
-    pub driver: Driver,
-    /// The absorbing piston's state (`None` without `[wavemaker.absorption]`).
-    pub absorber: Option<crate::sph::integrator::AbsorberState>,
-}
 
 /// Errors reading or writing a checkpoint.
 #[derive(Debug, thiserror::Error)]
@@ -65,10 +25,10 @@ pub enum CheckpointError {
     },
 }
 
-/// Write atomically (temporary file, then rename).
-pub fn write(path: &Path, c: &Checkpoint) -> Result<(), CheckpointError> {
+/// Write `value` to `path` atomically (temporary file, then rename).
+pub fn write<T: Serialize>(path: &Path, value: &T) -> Result<(), CheckpointError> {
     let p = path.display().to_string();
-    let bytes = bincode::serialize(c).map_err(|e| CheckpointError::Codec {
+    let bytes = bincode::serialize(value).map_err(|e| CheckpointError::Codec {
         path: p.clone(),
         message: e.to_string(),
     })?;
@@ -80,8 +40,8 @@ pub fn write(path: &Path, c: &Checkpoint) -> Result<(), CheckpointError> {
     std::fs::rename(&tmp, path).map_err(|source| CheckpointError::Io { path: p, source })
 }
 
-/// Read a checkpoint.
-pub fn read(path: &Path) -> Result<Checkpoint, CheckpointError> {
+/// Read what [`write`] wrote.
+pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T, CheckpointError> {
     let p = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
         path: p.clone(),

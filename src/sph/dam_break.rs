@@ -147,7 +147,7 @@ pub struct FrontRecord {
 fn measure(sim: &mut Simulation, geom: &DamBreak) -> (f64, f64, f64) {
     sim.refresh_cells();
     let dp = sim.par.dp;
-    let edge = super::gauges::front(sim, 0.0, geom.height) / geom.a;
+    let edge = super::gauges::front(&sim.view(), 0.0, geom.height) / geom.a;
     let p = &sim.p;
     let band = BED_BAND * geom.a;
     let tip = (p.nb..p.len())

@@ -1,5 +1,7 @@
-//! Gauges evaluated on the particles: free-surface elevation by the DualSPHysics "SWL" method and
-//! velocity probes by kernel interpolation.
+//! Gauges evaluated on the particles, through a read-only [`View`] of them
+//! ([`super::integrator::Simulation::view`]): free-surface elevation by the DualSPHysics "SWL"
+//! method and velocity probes by kernel interpolation. Which gauges a case samples, when, and the
+//! CSV they go to are the run driver's ([`crate::run::gauges`]).
 //!
 //! * Elevation at `x` (DualSPHysics `GaugeSwl`, Domínguez et al. 2022 §3): the kernel-summed
 //!   fluid mass `M(z) = Σ_b m_b W(|r − r_b|)` is evaluated up the vertical from `z_bed(x) + h` in
@@ -39,18 +41,17 @@
 //! * Velocity at `(x, z)`: the Shepard-normalised interpolation
 //!   `u(r) = Σ_b V_b u_b W_b / Σ_b V_b W_b`, `V_b = m_b/ρ_b` (Shepard 1968); NaN when no fluid
 //!   particle is within 2h (a probe in air).
-use super::integrator::Simulation;
+use super::view::View;
 use crate::case::flume::Flume;
-use crate::case::gauges::{Gauge, GaugeKind};
 
 /// Kernel sum over fluid particles near `(x, z)`: `(Σ m W, Σ V W, Σ V W u, Σ V W w)`.
-fn sums(sim: &Simulation, x: f64, z: f64) -> (f64, f64, f64, f64) {
-    let p = &sim.p;
+fn sums(v: &View, x: f64, z: f64) -> (f64, f64, f64, f64) {
+    let p = v.p;
     let nb = p.nb;
-    let k = &sim.par.kernel;
-    let m = sim.par.mass;
-    let st = sim.fluid_starts();
-    let (ranges, nr) = sim.grid.ranges(x, z);
+    let k = &v.par.kernel;
+    let m = v.par.mass;
+    let st = v.fluid_starts;
+    let (ranges, nr) = v.grid.ranges(x, z);
     let (mut mw, mut vw, mut vwu, mut vww) = (0.0, 0.0, 0.0, 0.0);
     for &(lo, hi) in &ranges[..nr] {
         for b in nb + st[lo] as usize..nb + st[hi + 1] as usize {
@@ -60,28 +61,28 @@ fn sums(sim: &Simulation, x: f64, z: f64) -> (f64, f64, f64, f64) {
                 continue;
             }
             let wk = k.w(r2.sqrt());
-            let v = m / p.rho[b];
+            let vol = m / p.rho[b];
             mw += m * wk;
-            vw += v * wk;
-            vwu += v * wk * p.u[b];
-            vww += v * wk * p.w[b];
+            vw += vol * wk;
+            vwu += vol * wk * p.u[b];
+            vww += vol * wk * p.w[b];
         }
     }
     (mw, vw, vwu, vww)
 }
 
 /// Free-surface elevation above the still-water level at `x` [m] (SWL method).
-pub fn elevation(sim: &Simulation, flume: &Flume, x: f64) -> f64 {
-    elevation_with(sim, x, flume.bed_z(x), flume.depth)
+pub fn elevation(v: &View, flume: &Flume, x: f64) -> f64 {
+    elevation_with(v, x, flume.bed_z(x), flume.depth)
 }
 
 /// [`elevation`] with the bed height `bed_z` at `x` and the still-water level `depth` given.
-pub fn elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -> f64 {
-    let dz = 0.5 * sim.par.dp;
-    let limit = 0.5 * sim.par.mass / (sim.par.dp * sim.par.dp);
-    let z_top = sim.grid.z1();
-    let mut z = bed_z + sim.par.h;
-    let mut prev = sums(sim, x, z).0;
+pub fn elevation_with(v: &View, x: f64, bed_z: f64, depth: f64) -> f64 {
+    let dz = 0.5 * v.par.dp;
+    let limit = 0.5 * v.par.mass / (v.par.dp * v.par.dp);
+    let z_top = v.grid.z1();
+    let mut z = bed_z + v.par.h;
+    let mut prev = sums(v, x, z).0;
     if prev < limit {
         return bed_z - depth;
     }
@@ -90,7 +91,7 @@ pub fn elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -> f64 {
         if zn >= z_top {
             return zn - depth;
         }
-        let m = sums(sim, x, zn).0;
+        let m = sums(v, x, zn).0;
         if m < limit {
             let s = (prev - limit) / (prev - m);
             return z + s * dz - depth;
@@ -103,17 +104,17 @@ pub fn elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -> f64 {
 /// Mass-column elevation above the still-water level at `x` [m] (module doc). Within 4h of the
 /// piston or the end wall the wider of its two kernels reaches past the wall, misses columns and
 /// reads high (0.18 dp at 4h/1.7 from the wall on a lattice at rest).
-pub fn column_elevation(sim: &Simulation, flume: &Flume, x: f64) -> f64 {
-    column_elevation_with(sim, x, flume.bed_z(x), flume.depth)
+pub fn column_elevation(v: &View, flume: &Flume, x: f64) -> f64 {
+    column_elevation_with(v, x, flume.bed_z(x), flume.depth)
 }
 
 /// [`column_elevation`] with the bed height `bed_z` at `x` and the still-water level `depth`.
-pub fn column_elevation_with(sim: &Simulation, x: f64, bed_z: f64, depth: f64) -> f64 {
-    let p = &sim.p;
-    let h = sim.par.h;
-    let volume = sim.par.mass / sim.par.eos.rho0;
-    let st = sim.fluid_starts();
-    let g = &sim.grid;
+pub fn column_elevation_with(v: &View, x: f64, bed_z: f64, depth: f64) -> f64 {
+    let p = v.p;
+    let h = v.par.h;
+    let volume = v.par.mass / v.par.eos.rho0;
+    let st = v.fluid_starts;
+    let g = v.grid;
     let (cx, _) = g.cell_xz(x, g.z0);
     // W₁ of width h and of width 2h, summed over the cell columns within 4h of x.
     let reach = (4.0 * h / g.size).ceil() as usize;
@@ -145,22 +146,22 @@ fn wendland_1d(q: f64) -> f64 {
 /// The drag power of vegetation patch `patch` [W/m]: on the particles, and integrated over the
 /// canopy from the Shepard-interpolated velocity field on a grid of step dp/4 (module doc of
 /// [`crate::sph::vegetation`]). Zeros without vegetation.
-pub fn drag_power(sim: &Simulation, patch: usize) -> (f64, f64) {
-    let Some(v) = &sim.vegetation else {
+pub fn drag_power(v: &View, patch: usize) -> (f64, f64) {
+    let Some(veg) = v.vegetation else {
         return (0.0, 0.0);
     };
-    let p = &sim.p;
+    let p = v.p;
     let nb = p.nb;
-    let on_particles = v.particle_power(
+    let on_particles = veg.particle_power(
         patch,
         &p.x[nb..],
         &p.z[nb..],
         &p.u[nb..],
         &p.w[nb..],
-        sim.par.mass,
+        v.par.mass,
     );
-    let field = v.field_power(patch, sim.par.eos.rho0, 0.25 * sim.par.dp, |x, z| {
-        velocity(sim, x, z)
+    let field = veg.field_power(patch, v.par.eos.rho0, 0.25 * v.par.dp, |x, z| {
+        velocity(v, x, z)
     });
     (on_particles, field)
 }
@@ -169,22 +170,22 @@ pub fn drag_power(sim: &Simulation, patch: usize) -> (f64, f64) {
 /// `0.5 ρ0` at some height in `[z_lo, z_hi]` (module doc). The verticals are scanned backwards
 /// from beyond the foremost particle in steps of dp/4, each in steps of dp/4; the crossing is
 /// located by linear interpolation of the vertical maximum between the two verticals around it.
-pub fn front(sim: &Simulation, z_lo: f64, z_hi: f64) -> f64 {
-    let p = &sim.p;
-    let dp = sim.par.dp;
-    let limit = 0.5 * sim.par.mass / (dp * dp);
+pub fn front(v: &View, z_lo: f64, z_hi: f64) -> f64 {
+    let p = v.p;
+    let dp = v.par.dp;
+    let limit = 0.5 * v.par.mass / (dp * dp);
     let step = 0.25 * dp;
     let colmax = |x: f64| -> f64 {
         let mut best: f64 = 0.0;
         let mut z = z_lo;
         while z <= z_hi {
-            best = best.max(sums(sim, x, z).0);
+            best = best.max(sums(v, x, z).0);
             z += step;
         }
         best
     };
     let xmax = (p.nb..p.len()).map(|i| p.x[i]).fold(f64::MIN, f64::max);
-    let mut x = xmax + 2.0 * sim.par.h;
+    let mut x = xmax + 2.0 * v.par.h;
     let mut prev = colmax(x);
     loop {
         let xn = x - step;
@@ -194,7 +195,7 @@ pub fn front(sim: &Simulation, z_lo: f64, z_hi: f64) -> f64 {
             let s = (m - limit) / (m - prev);
             return xn + s * step;
         }
-        if xn < sim.grid.x0 {
+        if xn < v.grid.x0 {
             return f64::NAN;
         }
         prev = m;
@@ -203,53 +204,11 @@ pub fn front(sim: &Simulation, z_lo: f64, z_hi: f64) -> f64 {
 }
 
 /// Velocity `(u, w)` at `(x, z)` (z in solver coordinates) by Shepard interpolation.
-pub fn velocity(sim: &Simulation, x: f64, z: f64) -> (f64, f64) {
-    let (_, vw, vwu, vww) = sums(sim, x, z);
+pub fn velocity(v: &View, x: f64, z: f64) -> (f64, f64) {
+    let (_, vw, vwu, vww) = sums(v, x, z);
     if vw > 0.0 {
         (vwu / vw, vww / vw)
     } else {
         (f64::NAN, f64::NAN)
     }
-}
-
-/// The CSV column names of a gauge list (`name` for elevation, `name_u`, `name_w` for velocity).
-pub fn columns(gauges: &[Gauge]) -> Vec<String> {
-    let mut c = Vec::new();
-    for g in gauges {
-        match g.kind {
-            GaugeKind::Elevation | GaugeKind::Column => c.push(g.name.clone()),
-            GaugeKind::Velocity => {
-                c.push(format!("{}_u", g.name));
-                c.push(format!("{}_w", g.name));
-            }
-            GaugeKind::DragPower => {
-                c.push(format!("{}_particles", g.name));
-                c.push(format!("{}_field", g.name));
-            }
-        }
-    }
-    c
-}
-
-/// All gauge values in column order. Velocity probes take `z` relative to SWL (as the case
-/// file) and are converted to solver coordinates (`z + depth`).
-pub fn sample(sim: &Simulation, flume: &Flume, gauges: &[Gauge]) -> Vec<f64> {
-    let mut v = Vec::new();
-    for g in gauges {
-        match g.kind {
-            GaugeKind::Elevation => v.push(elevation(sim, flume, g.x)),
-            GaugeKind::Column => v.push(column_elevation(sim, flume, g.x)),
-            GaugeKind::Velocity => {
-                let (u, w) = velocity(sim, g.x, g.z + flume.depth);
-                v.push(u);
-                v.push(w);
-            }
-            GaugeKind::DragPower => {
-                let (a, b) = drag_power(sim, g.patch);
-                v.push(a);
-                v.push(b);
-            }
-        }
-    }
-    v
 }

@@ -18,9 +18,11 @@
 //!    `r^{n+1} = r^{n+½} + dt/2 v^{n+1}`; `ρ^{n+1} = ρ^n (2 − ε)/(2 + ε)`,
 //!    `ε = −(Dρ^{n+½}/ρ^{n+½}) dt`; the piston moves to `X(t + dt)`.
 //!
-//! With active absorption ([`Absorber`]) the correction velocity `ΔU` is computed at the end of
-//! stage 3 from an SWL probe on state `n` and held over the step: the piston's positions in
-//! stages 4 and 6 are `X(t) + X_c + ΔU (t − tⁿ)`, its velocity `Ẋ(t) + ΔU`.
+//! With a piston correction ([`PistonCorrection`]: active absorption, whose controller
+//! [`crate::wavemaker::Absorber`] the run driver asks between [`Simulation::prepare`] and
+//! [`Simulation::advance`], from an SWL probe on state `n`) the correction velocity `ΔU` is held
+//! over the step: the piston's positions in stages 4 and 6 are `X(t) + X_c + ΔU (t − tⁿ)`, its
+//! velocity `Ẋ(t) + ΔU`, and the correction stroke `X_c` takes in `ΔU dt` at the step's end.
 //!
 //! **Vegetation hook placement.** The drag is a velocity-only operator integrated implicitly
 //! (`u ← u/(1 + dt·½Cd a|u|)`), i.e. an operator split applied once per full step. Placing it on
@@ -48,8 +50,8 @@ use super::neighbours::{permute_range, sort_by_cell, Grid};
 use super::particles::{layout, FluidRegion, Particles, PISTON};
 use super::terms;
 use super::vegetation::VegetationDrag;
+use super::view::View;
 use crate::case::flume::{BoundaryModel, Damping, Diffusion, Flume, Numerics, Slip};
-use crate::wavemaker::paddle::ramp;
 use crate::wavemaker::Paddle;
 use crate::G;
 use rayon::prelude::*;
@@ -182,63 +184,18 @@ fn par_fill<T: Send>(out: &mut [T], first: usize, f: impl Fn(usize) -> T + Sync)
         });
 }
 
-/// What an absorbing piston carries from step to step (checkpointed).
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct AbsorberState {
+/// A correction of the piston's motion on top of the paddle signal `X(t)` (active absorption:
+/// [`crate::wavemaker::absorption`]). Over the step that starts at `t_n` the piston stands at
+/// `X(t) + offset + du (t − t_n)` and moves at `Ẋ(t) + du`; at the step's end `offset` takes in
+/// `du dt` and `du` returns to 0 until [`Simulation::correct_piston`] sets it again (checkpointed).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PistonCorrection {
     /// Accumulated correction stroke `X_c` at the step start [m].
     pub offset: f64,
     /// Correction velocity `ΔU` over the current step [m/s].
     pub du: f64,
     /// Start time of the step `du` belongs to [s].
     pub t_n: f64,
-    /// Running mean of the elevation error `η_T − η_M` [m].
-    pub e_mean: f64,
-    /// The probe's reading of the still water at t = 0 [m] (its offset from the SWL, removed
-    /// from every later reading); `None` until the first step.
-    pub eta0: Option<f64>,
-}
-
-/// Active wave absorption at the piston ([`crate::case::wavemaker::Absorption`]; Schäffer &
-/// Klopman 2000, linear shallow-water form, as DualSPHysics' AWAS, Altomare et al. 2017): at the
-/// start of each step the probe at `gauge_x` gives `η_M` (SWL gauge on state `n`, minus its
-/// still-water reading), and over the step the piston moves with the target velocity plus
-/// `ΔU = w(t) √(g/h) (e − ē) − X_c/τ`, `e = η_T − η_M`, `η_T` the (ramped) target elevation at
-/// the probe (first order, plus the bound second order for a second-order paddle), `ē` the
-/// running mean of `e` (`ē += dt/(τ_m + dt) (e − ē)`, updated from t = 0), `w` the half-cosine
-/// engagement from `start` over `engage`, `X_c = ∫ΔU dt` the accumulated correction stroke and
-/// `τ` the drift time. Gathers nothing in parallel: bitwise the same on any number of threads.
-///
-/// Why `√(g/h)(η_T − η_M)`, in linear shallow water: a piston moving at `U` radiates
-/// `η_out = √(h/g) U` plus the wall reflection of the incoming wave `η_in`, and the surface in
-/// front of it is `η_M = η_in + η_out`. Asking `η_out = η_T` gives `U = √(g/h)(η_T − η_in)` and
-/// `η_in = η_M − η_T`, i.e. `U = √(g/h) η_T + √(g/h)(η_T − η_M)`: the target's velocity (whose
-/// shallow-water limit is the first term) plus the correction.
-#[derive(Debug, Clone)]
-pub struct Absorber {
-    /// Probe position [m].
-    pub gauge_x: f64,
-    /// Bed height at the probe [m].
-    pub bed_z: f64,
-    /// Still-water depth [m] (SWL = bed + depth at the paddle).
-    pub depth: f64,
-    /// `√(g/h)` [1/s].
-    pub gain: f64,
-    /// Engagement start [s].
-    pub start: f64,
-    /// Engagement time [s].
-    pub engage: f64,
-    /// Drift time constant τ [s].
-    pub drift_time: f64,
-    /// Time constant τ_m of the error's running mean [s].
-    pub mean_time: f64,
-    /// Stop the run beyond this correction stroke [m].
-    pub max_correction: f64,
-    /// The target at the probe.
-    pub target: crate::wavemaker::target::Target,
-    /// Whether the target includes the bound second order.
-    pub second_order: bool,
-    /// Carried state.
-    pub state: AbsorberState,
 }
 
 /// The physical and numerical cause of a stopped run.
@@ -272,8 +229,11 @@ pub struct Simulation {
     pub damping: Option<Damping>,
     /// The vegetation drag (None: no vegetation).
     pub vegetation: Option<VegetationDrag>,
-    /// Active absorption at the piston (None: off).
-    pub absorber: Option<Absorber>,
+    /// The correction of the piston's motion (None: the paddle signal alone).
+    pub piston_correction: Option<PistonCorrection>,
+    /// Whether the cell list is that of the present positions (a sort since they last moved):
+    /// the condition of [`Simulation::view`].
+    cells_current: bool,
     // Pre-step state of the symplectic scheme.
     u0: Vec<f64>,
     w0: Vec<f64>,
@@ -352,7 +312,8 @@ impl Simulation {
             paddle,
             damping: flume.damping.clone(),
             vegetation: None,
-            absorber: None,
+            piston_correction: None,
+            cells_current: false,
             u0: vec![0.0; n],
             w0: vec![0.0; n],
             rho0: vec![0.0; n],
@@ -376,6 +337,7 @@ impl Simulation {
             dt_pending: 0.0,
         };
         sim.sort(true);
+        sim.cells_current = true;
         sim
     }
 
@@ -386,6 +348,7 @@ impl Simulation {
         // As the step that ended at `clock.t` left it (`Simulation::piston`).
         self.piston_ax = self.piston_acceleration(self.clock.t);
         self.sort(true);
+        self.cells_current = true;
     }
 
     /// Number of particles.
@@ -398,9 +361,22 @@ impl Simulation {
         self.p.is_empty()
     }
 
-    /// The fluid cell starts (for gauges): particle indices `nb + start[c] .. nb + start[c+1]`.
-    pub fn fluid_starts(&self) -> &[u32] {
-        &self.start_f
+    /// A read-only view of the state for gauges ([`super::gauges`]). The cell list must be that
+    /// of the present positions: after [`Simulation::prepare`] or [`Simulation::refresh_cells`],
+    /// not after [`Simulation::advance`] (which moves the particles past the last sort); panics
+    /// otherwise.
+    pub fn view(&self) -> View<'_> {
+        assert!(
+            self.cells_current,
+            "Simulation::view on a stale cell list: call prepare or refresh_cells first"
+        );
+        View {
+            p: &self.p,
+            par: &self.par,
+            grid: &self.grid,
+            fluid_starts: &self.start_f,
+            vegetation: self.vegetation.as_ref(),
+        }
     }
 
     /// Sort both groups by cell (stable counting sort), permuting every per-particle array
@@ -763,51 +739,31 @@ impl Simulation {
     /// hold state `n`, sorted, so gauges may be evaluated on them. Returns `dt`.
     pub fn prepare(&mut self) -> f64 {
         self.sort(false);
+        self.cells_current = true;
         self.forces();
         self.dt_pending = self.time_step();
-        if self.absorber.is_some() {
-            self.absorb();
-        }
         self.dt_pending
     }
 
-    /// The absorption correction for the coming step, from the probe on state `n` (see
-    /// [`Absorber`]).
-    fn absorb(&mut self) {
+    /// Set the piston's correction velocity `du` [m/s] for the coming step (after
+    /// [`Simulation::prepare`], before [`Simulation::advance`]; see [`PistonCorrection`]).
+    pub fn correct_piston(&mut self, du: f64) {
         let t = self.clock.t;
-        let Some(a) = &self.absorber else { return };
-        let eta_m = super::gauges::elevation_with(self, a.gauge_x, a.bed_z, a.depth);
-        // The target is ramped as the paddle is.
-        let r = self
-            .paddle
-            .as_ref()
-            .map_or(1.0, |pd| ramp(t, pd.ramp_duration()).0);
-        let Some(a) = &mut self.absorber else { return };
-        let eta0 = *a.state.eta0.get_or_insert(eta_m);
-        let eta_t = r
-            * (a.target.eta1(t)
-                + if a.second_order {
-                    a.target.eta2(t)
-                } else {
-                    0.0
-                });
-        let e = eta_t - (eta_m - eta0);
-        let dt = self.dt_pending;
-        a.state.e_mean += dt / (a.mean_time + dt) * (e - a.state.e_mean);
-        let w = ramp(t - a.start, a.engage).0;
-        a.state.du = w * a.gain * (e - a.state.e_mean) - a.state.offset / a.drift_time;
-        a.state.t_n = t;
+        let c = self.piston_correction.get_or_insert_with(Default::default);
+        c.du = du;
+        c.t_n = t;
     }
 
     /// Rebuild the cell list of the current state (sort), e.g. before sampling gauges on a state
     /// that [`Simulation::prepare`] has not seen.
     pub fn refresh_cells(&mut self) {
         self.sort(false);
+        self.cells_current = true;
     }
 
     /// The piston's acceleration at `t` [m/s²]: a central difference of the paddle's exact
-    /// velocity (the absorber's correction is piecewise constant in time and adds none); 0
-    /// without a paddle.
+    /// velocity (the correction velocity of [`PistonCorrection`] is constant over a step and adds
+    /// none); 0 without a paddle.
     fn piston_acceleration(&self, t: f64) -> f64 {
         const EPS: f64 = 1e-4;
         self.paddle.as_ref().map_or(0.0, |pd| {
@@ -822,9 +778,9 @@ impl Simulation {
             None => return,
         };
         self.piston_ax = self.piston_acceleration(t);
-        if let Some(a) = &self.absorber {
-            xp += a.state.offset + a.state.du * (t - a.state.t_n);
-            vp += a.state.du;
+        if let Some(c) = &self.piston_correction {
+            xp += c.offset + c.du * (t - c.t_n);
+            vp += c.du;
         }
         for i in 0..self.p.nb {
             if self.p.kind[i] == PISTON {
@@ -923,32 +879,16 @@ impl Simulation {
                 }
             }
         }
-        if let Some(a) = &mut self.absorber {
-            a.state.offset += a.state.du * dt;
-            a.state.t_n = t + dt;
-            a.state.du = 0.0;
+        if let Some(c) = &mut self.piston_correction {
+            c.offset += c.du * dt;
+            c.t_n = t + dt;
+            c.du = 0.0;
         }
         self.piston(t + dt);
         self.clock.t = t + dt;
         self.clock.dt = dt;
         self.clock.step += 1;
-        if let Some(a) = &self.absorber {
-            if a.state.offset.abs() > a.max_correction {
-                let i = (0..self.p.nb)
-                    .find(|&i| self.p.kind[i] == PISTON)
-                    .unwrap_or(0);
-                return Err(Blowup {
-                    t: self.clock.t,
-                    particle: self.p.id[i],
-                    x: self.p.x[i],
-                    z: self.p.z[i],
-                    cause: format!(
-                        "the piston's absorption correction stroke {:.4} m exceeds wavemaker.absorption.max_correction = {} m (raise it, or shorten drift_time)",
-                        a.state.offset, a.max_correction
-                    ),
-                });
-            }
-        }
+        self.cells_current = false;
         self.check()
     }
 

@@ -12,15 +12,15 @@
 //! | [`neighbours`] | cell-linked list (counting sort by cell), naive oracle |
 //! | [`integrator`] | [`integrator::Simulation`]: forces, time step, symplectic step, checks |
 //! | [`gather`] | the interaction loop: one gather kernel, the pair interactions as types |
-//! | [`gauges`] | SWL elevation gauges and velocity probes |
+//! | [`gauges`] | SWL elevation gauges and velocity probes, on a [`view::View`] |
+//! | [`view`] | the read-only view of the state that the gauges take |
 //! | [`vegetation`] | the vegetation drag hook |
-//! | [`run`] | [`run_case`]: a case end to end with outputs, checkpoints and resume |
 //! | [`standing_wave`] | a standing wave in a closed tank: the numerics' dissipation against Lamb's viscous decay |
 //! | [`dam_break`] | the dam break (Martin & Moyce 1952; DualSPHysics' example): geometry, front record, references |
 //!
-//! Entry points: [`run_case`] (what `meadow run` and `meadow validate` call), [`bench_case`] (the
-//! standard throughput case of `meadow bench`), [`validation_bench_case`] (its validation-numerics
-//! preset), and [`integrator::Simulation`] for tests.
+//! Entry point: [`integrator::Simulation`] (built from a case by [`crate::run::simulation_for`]);
+//! a case end to end, with its gauges, outputs and checkpoints, is the run driver's
+//! ([`crate::run::run_case`]).
 pub mod boundary;
 pub mod dam_break;
 pub mod eos;
@@ -31,12 +31,7 @@ pub mod kernel;
 pub mod lanes;
 pub mod neighbours;
 pub mod particles;
-pub mod run;
 pub mod standing_wave;
 pub mod terms;
 pub mod vegetation;
-
-pub use run::{
-    bench_case, run_case, simulation_for, validation_bench_case, RunError, RunOptions, RunSummary,
-    VALIDATION_BENCH_DP,
-};
+pub mod view;

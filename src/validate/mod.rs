@@ -67,7 +67,7 @@ pub struct RunFailure(pub String);
 pub type Runner<'a> =
     &'a (dyn Fn(&str, &str, &Path, &Path, usize) -> Result<(), RunFailure> + Sync);
 
-/// The production runner: the SPH solver ([`crate::sph::run_case`]) on the validated case.
+/// The production runner: the SPH solver ([`crate::run::run_case`]) on the validated case.
 pub fn solver_runner(
     toml: &str,
     name: &str,
@@ -76,14 +76,14 @@ pub fn solver_runner(
     threads: usize,
 ) -> Result<(), RunFailure> {
     let case = record::validated_case(toml, base, name).map_err(RunFailure)?;
-    let opts = crate::sph::RunOptions {
+    let opts = crate::run::RunOptions {
         threads,
         progress: false,
         checkpoint_every: None,
         quiet: true,
         resume: false,
     };
-    crate::sph::run_case(&case, out, &opts)
+    crate::run::run_case(&case, out, &opts)
         .map(|_| ())
         .map_err(|e| RunFailure(format!("solver: {e}")))
 }

@@ -4,7 +4,7 @@
 //! evaluate any finished run the same way.
 
 use crate::case::{Case, CaseFile};
-use crate::sph::RunSummary;
+use crate::run::RunSummary;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

@@ -4,7 +4,7 @@
 //! being run again.
 
 use super::record::validated_case;
-use crate::sph::RunSummary;
+use crate::run::RunSummary;
 use std::path::Path;
 
 /// Whether `dir` holds a finished run of exactly `text` whose vegetation is current

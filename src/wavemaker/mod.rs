@@ -11,7 +11,9 @@
 //! | line synthesis by one inverse FFT, Hermite evaluation | [`synth`] |
 //! | the signal the flume uses | [`paddle`] ([`Paddle`]) |
 //! | the target elevation at gauges | [`target`] ([`Target`]) |
+//! | active absorption: probe elevation in, piston velocity correction out | [`absorption`] ([`Absorber`]) |
 
+pub mod absorption;
 pub mod discretise;
 pub mod first_order;
 pub mod madsen;
@@ -21,5 +23,6 @@ pub mod spectrum;
 pub mod synth;
 pub mod target;
 
+pub use absorption::Absorber;
 pub use paddle::{Paddle, PaddleError};
 pub use target::Target;
