@@ -795,90 +795,14 @@ impl Simulation {
     pub fn advance(&mut self) -> Result<(), Blowup> {
         let dt = self.dt_pending;
         let half = 0.5 * dt;
-        let nb = self.p.nb;
-        let rho_ref = self.par.eos.rho0;
-        // Predictor (element-wise, in parallel: each entry depends only on itself).
-        self.u0.clone_from(&self.p.u);
-        self.w0.clone_from(&self.p.w);
-        self.rho0.clone_from(&self.p.rho);
-        {
-            let p = &mut self.p;
-            let (xs, zs) = (&mut p.x[nb..], &mut p.z[nb..]);
-            let (us, ws, rs) = (&mut p.u[nb..], &mut p.w[nb..], &mut p.rho[nb..]);
-            (xs, zs, us, ws, rs, &self.fout[..])
-                .into_par_iter()
-                .with_min_len(MIN_LEN)
-                .for_each(|(x, z, u, w, r, o)| {
-                    *x += half * *u;
-                    *z += half * *w;
-                    *u += half * o.ax;
-                    *w += half * o.az;
-                    *r += half * o.drho;
-                });
-            if self.par.boundary == BoundaryModel::Dbc {
-                for i in 0..nb {
-                    p.rho[i] = (p.rho[i] + half * self.bdrho[i]).max(rho_ref);
-                }
-            }
-        }
+        self.predict(half);
         let t = self.clock.t;
         self.piston(t + half);
         // Forces at n+½ (the cell list is rebuilt on the moved particles).
         self.sort(true);
         self.forces();
-        // Corrector: kick, then the damping zone on v^{n+1} (see the module doc).
-        {
-            let damping = self.damping.clone();
-            let p = &mut self.p;
-            let (xs, us, ws) = (&p.x[nb..], &mut p.u[nb..], &mut p.w[nb..]);
-            (xs, us, ws, &self.u0[nb..], &self.w0[nb..], &self.fout[..])
-                .into_par_iter()
-                .with_min_len(MIN_LEN)
-                .for_each(|(x, u, w, u0, w0, o)| {
-                    *u = u0 + dt * o.ax;
-                    *w = w0 + dt * o.az;
-                    if let Some(d) = &damping {
-                        let f = terms::damping::factor(*x, d.x_start, d.x_end, d.coefficient, dt);
-                        *u *= f;
-                        *w *= f;
-                    }
-                });
-        }
-        // The vegetation hook on v^{n+1}, at the midpoint positions r^{n+½}.
-        if let Some(veg) = &self.vegetation {
-            let p = &mut self.p;
-            veg.apply(&p.x[nb..], &p.z[nb..], &mut p.u[nb..], &mut p.w[nb..], dt);
-        }
-        // Drift (plus the shifting displacement from the n+½ sums) and density.
-        {
-            let (sa, h, ts) = (self.par.shifting, self.par.h, self.par.shifting_surface);
-            let p = &mut self.p;
-            let (xs, zs) = (&mut p.x[nb..], &mut p.z[nb..]);
-            let (us, ws, rs) = (&p.u[nb..], &p.w[nb..], &mut p.rho[nb..]);
-            (xs, zs, us, ws, rs, &self.rho0[nb..], &self.fout[..])
-                .into_par_iter()
-                .with_min_len(MIN_LEN)
-                .for_each(|(x, z, u, w, r, r0, o)| {
-                    *x += half * u;
-                    *z += half * w;
-                    if sa > 0.0 {
-                        let speed = (u * u + w * w).sqrt();
-                        let (sx, sz) = terms::shifting::displacement(
-                            sa, h, speed, dt, o.gcx, o.gcz, o.divr, ts,
-                        );
-                        *x += sx;
-                        *z += sz;
-                    }
-                    let eps = -(o.drho / *r) * dt;
-                    *r = r0 * (2.0 - eps) / (2.0 + eps);
-                });
-            if self.par.boundary == BoundaryModel::Dbc {
-                for i in 0..nb {
-                    let eps = -(self.bdrho[i] / p.rho[i]) * dt;
-                    p.rho[i] = (self.rho0[i] * (2.0 - eps) / (2.0 + eps)).max(rho_ref);
-                }
-            }
-        }
+        self.kick(dt);
+        self.drift(dt);
         if let Some(c) = &mut self.piston_correction {
             c.offset += c.du * dt;
             c.t_n = t + dt;
@@ -890,6 +814,94 @@ impl Simulation {
         self.clock.step += 1;
         self.cells_current = false;
         self.check()
+    }
+
+    /// Stage 4, the predictor over `half` = dt/2 (module doc), keeping the pre-step velocities
+    /// and densities for the corrector. Element-wise, in parallel: each entry depends only on
+    /// itself.
+    fn predict(&mut self, half: f64) {
+        let nb = self.p.nb;
+        let rho_ref = self.par.eos.rho0;
+        self.u0.clone_from(&self.p.u);
+        self.w0.clone_from(&self.p.w);
+        self.rho0.clone_from(&self.p.rho);
+        let p = &mut self.p;
+        let (xs, zs) = (&mut p.x[nb..], &mut p.z[nb..]);
+        let (us, ws, rs) = (&mut p.u[nb..], &mut p.w[nb..], &mut p.rho[nb..]);
+        (xs, zs, us, ws, rs, &self.fout[..])
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .for_each(|(x, z, u, w, r, o)| {
+                *x += half * *u;
+                *z += half * *w;
+                *u += half * o.ax;
+                *w += half * o.az;
+                *r += half * o.drho;
+            });
+        if self.par.boundary == BoundaryModel::Dbc {
+            for i in 0..nb {
+                p.rho[i] = (p.rho[i] + half * self.bdrho[i]).max(rho_ref);
+            }
+        }
+    }
+
+    /// The corrector's kick `v^{n+1} = v^n + dt a^{n+½}`, then the velocity-only operators on
+    /// `v^{n+1}` at the midpoint positions `r^{n+½}`: the damping zone and the vegetation hook
+    /// (module doc).
+    fn kick(&mut self, dt: f64) {
+        let nb = self.p.nb;
+        let damping = self.damping.clone();
+        let p = &mut self.p;
+        let (xs, us, ws) = (&p.x[nb..], &mut p.u[nb..], &mut p.w[nb..]);
+        (xs, us, ws, &self.u0[nb..], &self.w0[nb..], &self.fout[..])
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .for_each(|(x, u, w, u0, w0, o)| {
+                *u = u0 + dt * o.ax;
+                *w = w0 + dt * o.az;
+                if let Some(d) = &damping {
+                    let f = terms::damping::factor(*x, d.x_start, d.x_end, d.coefficient, dt);
+                    *u *= f;
+                    *w *= f;
+                }
+            });
+        if let Some(veg) = &self.vegetation {
+            veg.apply(&p.x[nb..], &p.z[nb..], &mut p.u[nb..], &mut p.w[nb..], dt);
+        }
+    }
+
+    /// The corrector's drift `r^{n+1} = r^{n+½} + dt/2 v^{n+1}` (plus the shifting displacement
+    /// from the n+½ sums) and density `ρ^{n+1} = ρ^n (2 − ε)/(2 + ε)` (module doc).
+    fn drift(&mut self, dt: f64) {
+        let nb = self.p.nb;
+        let half = 0.5 * dt;
+        let rho_ref = self.par.eos.rho0;
+        let (sa, h, ts) = (self.par.shifting, self.par.h, self.par.shifting_surface);
+        let p = &mut self.p;
+        let (xs, zs) = (&mut p.x[nb..], &mut p.z[nb..]);
+        let (us, ws, rs) = (&p.u[nb..], &p.w[nb..], &mut p.rho[nb..]);
+        (xs, zs, us, ws, rs, &self.rho0[nb..], &self.fout[..])
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .for_each(|(x, z, u, w, r, r0, o)| {
+                *x += half * u;
+                *z += half * w;
+                if sa > 0.0 {
+                    let speed = (u * u + w * w).sqrt();
+                    let (sx, sz) =
+                        terms::shifting::displacement(sa, h, speed, dt, o.gcx, o.gcz, o.divr, ts);
+                    *x += sx;
+                    *z += sz;
+                }
+                let eps = -(o.drho / *r) * dt;
+                *r = r0 * (2.0 - eps) / (2.0 + eps);
+            });
+        if self.par.boundary == BoundaryModel::Dbc {
+            for i in 0..nb {
+                let eps = -(self.bdrho[i] / p.rho[i]) * dt;
+                p.rho[i] = (self.rho0[i] * (2.0 - eps) / (2.0 + eps)).max(rho_ref);
+            }
+        }
     }
 
     /// Stop conditions: NaN, a particle outside the grid, a density out of bounds. The first
