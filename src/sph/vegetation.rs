@@ -24,7 +24,8 @@
 //! applied to the velocity after the solver's other accelerations. It is unconditionally stable
 //! and never reverses the flow, so dense canopies do not limit the time step. For a uniform
 //! current the map `u_{m+1} = u_m/(1 + dt C u_m)` is a first-order scheme for
-//! `du/dt = −C u|u|`, whose exact solution is `u(t) = u0/(1 + C u0 t)` (the channel test).
+//! `du/dt = −C u|u|`, whose exact solution is `u(t) = u0/(1 + C u0 t)` (tested:
+//! `uniform_current_follows_exact_decay`).
 //!
 //! **Inertia.** With `cm > 0` the Morison inertia (added mass) of the stems enters as SWASH's
 //! `cvegu(:,:,2) = cm (π/4) Σ N b²` factor `(1 + M)` on the time derivative of the momentum
