@@ -40,7 +40,7 @@ pub fn write<T: Serialize>(path: &Path, value: &T) -> Result<(), CheckpointError
     std::fs::rename(&tmp, path).map_err(|source| CheckpointError::Io { path: p, source })
 }
 
-/// Read what [`write`] wrote.
+/// Read what [`write()`] wrote.
 pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T, CheckpointError> {
     let p = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
