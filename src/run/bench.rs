@@ -91,7 +91,7 @@ gauge_interval = 0.02
 duration = 2.0
 "#;
 
-/// The spacing of [`VALIDATION_BENCH_CASE`] (h/dp = 12) [m].
+/// The spacing of [`VALIDATION_BENCH_CASE`] (h/dp = 12) \[m\].
 pub const VALIDATION_BENCH_DP: f64 = 0.4 / 12.0;
 
 /// The validation-numerics throughput case at spacing `dp` ([`VALIDATION_BENCH_CASE`]).

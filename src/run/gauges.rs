@@ -70,7 +70,7 @@ pub struct GaugeClock {
 impl GaugeClock {
     /// The rows due now, at a step boundary `t` whose sample is `now`: those output times
     /// `t_k ≤ t` (and `≤ duration`) since the pending sample, linearly interpolated between it and
-    /// `now` (module doc). Takes the pending sample; `eps` is the tolerance on times [s].
+    /// `now` (module doc). Takes the pending sample; `eps` is the tolerance on times \[s\].
     pub fn rows(
         &mut self,
         t: f64,

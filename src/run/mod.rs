@@ -99,13 +99,13 @@ pub struct RunSummary {
     pub boundary_particles: usize,
     /// Steps (of this session, if resumed).
     pub steps: u64,
-    /// Simulated time reached [s].
+    /// Simulated time reached \[s\].
     pub simulated_seconds: f64,
-    /// Wall-clock time of the step loop of this session [s].
+    /// Wall-clock time of the step loop of this session \[s\].
     pub wall_seconds: f64,
     /// particles × steps / wall seconds.
     pub particle_steps_per_second: f64,
-    /// Wall-clock time of each stage of the loop [s] (zeros when read from a `summary.json`
+    /// Wall-clock time of each stage of the loop \[s\] (zeros when read from a `summary.json`
     /// without it).
     #[serde(default)]
     pub stage_seconds: StageSeconds,
@@ -118,9 +118,9 @@ pub struct RunSummary {
     pub rho_min: f64,
     /// Highest fluid density seen at a step end [kg/m³].
     pub rho_max: f64,
-    /// Particle spacing [m].
+    /// Particle spacing \[m\].
     pub dp: f64,
-    /// Smoothing length [m].
+    /// Smoothing length \[m\].
     pub h: f64,
     /// Sound speed [m/s].
     pub c0: f64,
@@ -136,13 +136,13 @@ pub enum RunError {
         "run stopped at t = {t:.6} s: particle {particle} at (x = {x:.4}, z = {z:.4}) m: {cause}"
     )]
     Unstable {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// Particle (original index).
         particle: u32,
-        /// x [m].
+        /// x \[m\].
         x: f64,
-        /// z [m].
+        /// z \[m\].
         z: f64,
         /// Cause.
         cause: String,
@@ -456,7 +456,7 @@ impl<'a> Driver<'a> {
         Ok(())
     }
 
-    /// A checkpoint, if one is due at the present time (`eps`: the tolerance on times [s]).
+    /// A checkpoint, if one is due at the present time (`eps`: the tolerance on times \[s\]).
     fn checkpoint(&mut self, sim: &Simulation, eps: f64) -> Result<(), RunError> {
         let Some(every) = self.checkpoint_every else {
             return Ok(());

@@ -18,9 +18,9 @@
 //! scalar bits, so which path ran never shows in a result.
 use super::boundary::GhostSums;
 use super::kernel::Wendland;
-#[cfg(target_arch = "x86_64")]
-use super::lanes::F64x4;
 use super::lanes::Real;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::{add_columns, F64x4};
 use super::terms;
 use crate::G;
 use std::ops::Range;
@@ -87,6 +87,10 @@ pub trait Pair {
     where
         Self: Sized,
     {
+        // Many receivers have no boundary particle in a column: nothing to set up.
+        if range.is_empty() {
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2.
@@ -94,6 +98,55 @@ pub trait Pair {
             return;
         }
         gather_plain(self, acc, range);
+    }
+}
+
+/// [`Pair::gather`] over a receiver's columns of cells, in order: for each column `(rp, rq)`
+/// first `p`'s neighbours in `rp`, then `q`'s in `rq` (the boundary group and the fluid group of
+/// the column). The same pairs, order and bits as calling [`Pair::gather`] for each in turn; with
+/// AVX2 in one call (`gather_columns_avx2`), so that what a gather sets up (the receiver's
+/// values in registers, the constants) is set up once per receiver instead of once per range.
+#[inline(always)]
+pub fn gather_columns<P: Pair, Q: Pair<Acc = P::Acc>>(
+    p: &P,
+    q: &Q,
+    acc: &mut P::Acc,
+    cols: &[(Range<usize>, Range<usize>)],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        unsafe { gather_columns_avx2(p, q, acc, cols) };
+        return;
+    }
+    for (rp, rq) in cols {
+        p.gather(acc, rp.clone());
+        q.gather(acc, rq.clone());
+    }
+}
+
+/// [`gather_columns`] with AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn gather_columns_avx2<P: Pair, Q: Pair<Acc = P::Acc>>(
+    p: &P,
+    q: &Q,
+    acc: &mut P::Acc,
+    cols: &[(Range<usize>, Range<usize>)],
+) {
+    for (rp, rq) in cols {
+        // SAFETY: the CPU has AVX2 (the caller's contract).
+        unsafe {
+            if !rp.is_empty() {
+                gather_blocks(p, acc, rp.clone());
+            }
+            if !rq.is_empty() {
+                gather_blocks(q, acc, rq.clone());
+            }
+        }
     }
 }
 
@@ -152,6 +205,17 @@ pub fn gather_plain<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
+    // SAFETY: the CPU has AVX2 (the caller's contract).
+    unsafe { gather_blocks(p, acc, range) }
+}
+
+/// The body of [`gather_avx2`], inlined into its AVX2 callers.
+///
+/// # Safety
+/// Only called from a function compiled with AVX2, on a CPU that has it.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn gather_blocks<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>) {
     use std::arch::x86_64::*;
     let p = p.part(range);
     let (x, z) = p.positions();
@@ -198,9 +262,9 @@ pub unsafe fn gather_avx2<P: Pair>(p: &P, acc: &mut P::Acc, range: Range<usize>)
 /// The per-particle fields a gather reads (whole arrays, boundary `0..nb` then fluid).
 #[derive(Clone, Copy)]
 pub struct Fields<'a> {
-    /// x [m].
+    /// x \[m\].
     pub x: &'a [f64],
-    /// z [m].
+    /// z \[m\].
     pub z: &'a [f64],
     /// Horizontal velocity [m/s].
     pub u: &'a [f64],
@@ -208,7 +272,7 @@ pub struct Fields<'a> {
     pub w: &'a [f64],
     /// Density [kg/m³].
     pub rho: &'a [f64],
-    /// Pressure [Pa].
+    /// Pressure \[Pa\].
     pub pres: &'a [f64],
     /// 1/ρ.
     pub irho: &'a [f64],
@@ -284,8 +348,10 @@ pub struct Consts {
     pub surf: bool,
 }
 
-/// Forces on a fluid particle (acceleration, density rate, viscous dt bound).
+/// Forces on a fluid particle (acceleration, density rate, viscous dt bound). `repr(C)`: the
+/// AVX2 path adds to the sums four at a time (`add_lanes`) in this field order.
 #[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
 pub struct FluidOut {
     /// Horizontal acceleration [m/s²].
     pub ax: f64,
@@ -293,16 +359,16 @@ pub struct FluidOut {
     pub az: f64,
     /// Density rate [kg/m³/s].
     pub drho: f64,
-    /// `max_b |v_ab·r_ab/(r_ab² + η²)|` (Monaghan & Kos 1999).
-    pub visc: f64,
+    /// Density diffusion summed apart (only with a diffusion free-surface threshold).
+    pub ddif: f64,
     /// Concentration gradient ∂C/∂x of particle shifting (0 without shifting).
     pub gcx: f64,
     /// ∂C/∂z.
     pub gcz: f64,
     /// Divergence of position ∇·r (0 without shifting or a diffusion free-surface threshold).
     pub divr: f64,
-    /// Density diffusion summed apart (only with a diffusion free-surface threshold).
-    pub ddif: f64,
+    /// `max_b |v_ab·r_ab/(r_ab² + η²)|` (Monaghan & Kos 1999).
+    pub visc: f64,
 }
 
 /// A fluid receiver: its values and its sums.
@@ -453,7 +519,7 @@ impl Pair for FluidFluid<'_> {
     }
 
     /// Without CCSPH and Antuono's term (the defaults) the four lanes' terms are evaluated at
-    /// once in AVX2 lanes ([`F64x4`]: the same IEEE operations, so the same bits per lane), then
+    /// once in AVX2 lanes (`F64x4`: the same IEEE operations, so the same bits per lane), then
     /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
@@ -480,42 +546,29 @@ impl Pair for FluidFluid<'_> {
             )
         };
         let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None, None);
-        add_lanes(&self.c, &mut acc.o, &t, keep, true);
+        add_lanes(&mut acc.o, &t, keep);
     }
 }
 
-/// Add the lanes `k` of `t` whose bit is set in `keep` to the sums, in increasing `k` (the
-/// diffusion sum only if `diffusion`).
+/// Add the lanes `k` of `t` whose bit is set in `keep` to the sums, in increasing `k`, as
+/// [`FluidTerms::add_to`] would for each: the sums advance four at a time ([`add_columns`]), each
+/// taking its lanes in the same order with the same operation. A sum `add_to` skips (diffusion
+/// apart, shifting) has a term of +0 here, and adding +0 changes no sum: a sum starting at +0
+/// (or −g) is never −0 in round-to-nearest.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn add_lanes(c: &Consts, o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32, diffusion: bool) {
-    let lanes = FluidTerms {
-        ax: t.ax.to_array(),
-        az: t.az.to_array(),
-        drho: t.drho.to_array(),
-        ddif: t.ddif.to_array(),
-        gx: t.gx.to_array(),
-        gz: t.gz.to_array(),
-        dv: t.dv.to_array(),
-        v: t.v.to_array(),
-    };
-    for k in set_bits(keep) {
-        FluidTerms {
-            ax: lanes.ax[k],
-            az: lanes.az[k],
-            drho: lanes.drho[k],
-            ddif: lanes.ddif[k],
-            gx: lanes.gx[k],
-            gz: lanes.gz[k],
-            dv: lanes.dv[k],
-            v: lanes.v[k],
-        }
-        .add_to(c, o, diffusion);
+fn add_lanes(o: &mut FluidOut, t: &FluidTerms<F64x4>, keep: u32) {
+    let s = (o as *mut FluidOut).cast::<f64>();
+    // SAFETY: `FluidOut` is `repr(C)`, eight f64 from `ax` to `visc` in this order; a
+    // `FluidTerms<F64x4>` exists only where the CPU has AVX2.
+    unsafe {
+        let rows = [[t.ax, t.az, t.drho, t.ddif], [t.gx, t.gz, t.dv, t.v]];
+        add_columns(s, rows, None, keep, true);
     }
 }
 
 /// A neighbour's values a fluid receiver's terms read (one neighbour in `f64`, four in
-/// [`F64x4`]).
+/// `F64x4`).
 #[derive(Clone, Copy)]
 struct Neighbour<T> {
     u: T,
@@ -569,7 +622,7 @@ impl FluidTerms<f64> {
 /// ([`terms::diffusion`], with Antuono's term `antuono` if on; apart when the free-surface band
 /// switches it); a boundary neighbour (`wall = Some((vu, vw))`, the velocity its viscous term
 /// sees: the wall's own, or with mDBC free slip its mirror of the fluid's) adds none. Written
-/// once for `f64` and [`F64x4`].
+/// once for `f64` and `F64x4`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn pair_terms<T: Real>(
@@ -716,7 +769,7 @@ impl Pair for FluidWall<'_> {
             )
         };
         let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, Some(vv), None);
-        add_lanes(&self.c, &mut acc.o, &t, keep, false);
+        add_lanes(&mut acc.o, &t, keep);
     }
 }
 
@@ -815,9 +868,9 @@ impl GhostAcc {
 /// Fluid neighbours of a ghost node: the first-order consistent kernel sums of English et al.
 /// (2022) ([`GhostSums::add`]).
 pub struct Ghost<'a> {
-    /// x [m].
+    /// x \[m\].
     pub x: &'a [f64],
-    /// z [m].
+    /// z \[m\].
     pub z: &'a [f64],
     /// Horizontal velocity [m/s].
     pub u: &'a [f64],
@@ -879,7 +932,7 @@ impl Pair for Ghost<'_> {
         );
     }
 
-    /// The four lanes' terms at once in AVX2 lanes ([`GhostSums::terms`] for [`F64x4`]), then
+    /// The four lanes' terms at once in AVX2 lanes ([`GhostSums::terms`] for `F64x4`), then
     /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
@@ -905,9 +958,18 @@ impl Pair for Ghost<'_> {
         };
         let r = vr2.sqrt();
         let (k, m) = (&self.k, F64x4::splat(self.m));
-        let t = GhostSums::terms(vdx, vdz, k.w(r), k.f(r), m, rho, u, w).map(F64x4::to_array);
-        for l in set_bits(keep) {
-            acc.s.add_terms(&std::array::from_fn(|i| t[i][l]));
+        let t = GhostSums::terms(vdx, vdz, k.w(r), k.f(r), m, rho, u, w);
+        // Summed four sums at a time, each taking the lanes in increasing order as
+        // `GhostSums::add_terms` would ([`add_columns`]).
+        let s = (&mut acc.s as *mut GhostSums).cast::<f64>();
+        // SAFETY: `GhostSums` is `repr(C)`, 14 f64 in the order of `GhostSums::terms`.
+        unsafe {
+            let rows = [
+                [t[0], t[1], t[2], t[3]],
+                [t[4], t[5], t[6], t[7]],
+                [t[8], t[9], t[10], t[11]],
+            ];
+            add_columns(s, rows, Some([t[12], t[13]]), keep, false);
         }
     }
 }

@@ -42,8 +42,8 @@
 use super::boundary::cloned_density;
 use super::eos::Tait;
 use super::gather::{
-    Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc, Pair, WallAcc,
-    WallFluid,
+    gather_columns, Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc,
+    Pair, WallAcc, WallFluid,
 };
 use super::kernel::Wendland;
 use super::neighbours::{permute_range, sort_by_cell, Grid};
@@ -60,9 +60,9 @@ use serde::{Deserialize, Serialize};
 /// Derived constants of the scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
-    /// Particle spacing [m].
+    /// Particle spacing \[m\].
     pub dp: f64,
-    /// Smoothing length h = coefh √2 dp [m].
+    /// Smoothing length h = coefh √2 dp \[m\].
     pub h: f64,
     /// Particle mass ρ0 dp² [kg/m].
     pub mass: f64,
@@ -89,7 +89,7 @@ pub struct Params {
     /// ρ0 g / c0²: the hydrostatic density difference per metre of height (see
     /// [`terms::diffusion`]).
     pub rhoh_per_m: f64,
-    /// Still-water level used for the hydrostatic density [m].
+    /// Still-water level used for the hydrostatic density \[m\].
     pub swl: f64,
     /// Accepted density range [kg/m³] (DualSPHysics' RhopOut limits 700–1300 for ρ0 = 1000).
     pub rho_bounds: (f64, f64),
@@ -158,11 +158,11 @@ impl Params {
 /// The integrator state that a checkpoint must hold besides the particles.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Clock {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t: f64,
     /// Steps done.
     pub step: u64,
-    /// The last time step [s].
+    /// The last time step \[s\].
     pub dt: f64,
 }
 
@@ -190,24 +190,24 @@ fn par_fill<T: Send>(out: &mut [T], first: usize, f: impl Fn(usize) -> T + Sync)
 /// `du dt` and `du` returns to 0 until [`Simulation::correct_piston`] sets it again (checkpointed).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PistonCorrection {
-    /// Accumulated correction stroke `X_c` at the step start [m].
+    /// Accumulated correction stroke `X_c` at the step start \[m\].
     pub offset: f64,
     /// Correction velocity `ΔU` over the current step [m/s].
     pub du: f64,
-    /// Start time of the step `du` belongs to [s].
+    /// Start time of the step `du` belongs to \[s\].
     pub t_n: f64,
 }
 
 /// The physical and numerical cause of a stopped run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Blowup {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t: f64,
     /// Original particle index.
     pub particle: u32,
-    /// Position [m].
+    /// Position \[m\].
     pub x: f64,
-    /// Position [m].
+    /// Position \[m\].
     pub z: f64,
     /// What went wrong.
     pub cause: String,
@@ -269,7 +269,7 @@ pub struct Simulation {
 
 impl Simulation {
     /// Build the initial state of a flume: layout, hydrostatic densities, grid. `back` is the
-    /// largest backward piston excursion to allow for [m].
+    /// largest backward piston excursion to allow for \[m\].
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         flume: &Flume,
@@ -510,10 +510,13 @@ impl Simulation {
             let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
             let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
             let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
-            for &(lo, hi) in &ranges[..nr] {
-                fw.gather(&mut acc, sb[lo] as usize..sb[hi + 1] as usize);
-                ff.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
-            }
+            let cols = ranges.map(|(lo, hi)| {
+                (
+                    sb[lo] as usize..sb[hi + 1] as usize,
+                    nb + sf[lo] as usize..nb + sf[hi + 1] as usize,
+                )
+            });
+            gather_columns(&fw, &ff, &mut acc, &cols[..nr]);
             let mut o = acc.o;
             if c.surf {
                 let dev = f.rho[a] - par.eos.rho0;
@@ -595,9 +598,9 @@ impl Simulation {
             let (gx, gz) = (x[b] + gdx[b], z[b] + gdz[b]);
             let mut acc = GhostAcc::new(gx, gz);
             let (ranges, nr) = grid.ranges(gx, gz);
-            for &(lo, hi) in &ranges[..nr] {
-                gp.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
-            }
+            let cols =
+                ranges.map(|(lo, hi)| (0..0, nb + sf[lo] as usize..nb + sf[hi + 1] as usize));
+            gather_columns(&gp, &gp, &mut acc, &cols[..nr]);
             let s = acc.s;
             let ax = if kind[b] == PISTON { piston_ax } else { 0.0 };
             let rg = s.ghost_density(par.dp, rho_ref);

@@ -29,9 +29,9 @@ use serde::{Deserialize, Serialize};
 /// What the controller carries from step to step (checkpointed).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct AbsorberState {
-    /// Running mean `ē` of the elevation error `η_T − η_M` [m].
+    /// Running mean `ē` of the elevation error `η_T − η_M` \[m\].
     pub e_mean: f64,
-    /// The probe's reading of the still water at t = 0 [m] (its offset from the SWL, removed
+    /// The probe's reading of the still water at t = 0 \[m\] (its offset from the SWL, removed
     /// from every later reading); `None` until the first reading.
     pub eta0: Option<f64>,
 }
@@ -39,11 +39,11 @@ pub struct AbsorberState {
 /// Where the controller's elevation probe stands.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Probe {
-    /// Position [m].
+    /// Position \[m\].
     pub x: f64,
-    /// Bed height there [m].
+    /// Bed height there \[m\].
     pub bed_z: f64,
-    /// Still-water level [m] (the flume's depth: SWL = bed + depth at the paddle).
+    /// Still-water level \[m\] (the flume's depth: SWL = bed + depth at the paddle).
     pub depth: f64,
 }
 
@@ -54,21 +54,21 @@ pub struct Absorber {
     pub probe: Probe,
     /// `√(g/h)` [1/s], h the depth at the piston.
     pub gain: f64,
-    /// Engagement start [s].
+    /// Engagement start \[s\].
     pub start: f64,
-    /// Engagement time [s].
+    /// Engagement time \[s\].
     pub engage: f64,
-    /// Drift time constant τ [s].
+    /// Drift time constant τ \[s\].
     pub drift_time: f64,
-    /// Time constant τ_m of the error's running mean [s].
+    /// Time constant τ_m of the error's running mean \[s\].
     pub mean_time: f64,
-    /// The run stops beyond this correction stroke [m].
+    /// The run stops beyond this correction stroke \[m\].
     pub max_correction: f64,
     /// The target at the probe.
     pub target: Target,
     /// Whether the target includes the bound second order.
     pub second_order: bool,
-    /// The paddle's ramp duration [s] (the target is ramped as the paddle is).
+    /// The paddle's ramp duration \[s\] (the target is ramped as the paddle is).
     pub ramp: f64,
     /// Carried state.
     pub state: AbsorberState,
@@ -76,7 +76,7 @@ pub struct Absorber {
 
 impl Absorber {
     /// The controller of `cfg` with its probe at `probe`, the target `target` there, the
-    /// piston's still-water depth `depth_at_piston` [m] and the paddle's ramp duration `ramp` [s].
+    /// piston's still-water depth `depth_at_piston` \[m\] and the paddle's ramp duration `ramp` \[s\].
     pub fn new(
         cfg: &Absorption,
         probe: Probe,
@@ -101,7 +101,7 @@ impl Absorber {
     }
 
     /// The correction velocity `ΔU` [m/s] over the step `[t, t + dt]` from the probe's reading
-    /// `eta_m` [m] at `t` and the correction stroke `stroke` = `X_c` [m] accumulated so far
+    /// `eta_m` \[m\] at `t` and the correction stroke `stroke` = `X_c` \[m\] accumulated so far
     /// (module doc); updates the running mean.
     pub fn correction(&mut self, t: f64, dt: f64, eta_m: f64, stroke: f64) -> f64 {
         let r = ramp(t, self.ramp).0;
@@ -120,7 +120,7 @@ impl Absorber {
         w * self.gain * (e - s.e_mean) - stroke / self.drift_time
     }
 
-    /// Whether the correction stroke `stroke` [m] is within `max_correction`; the reason to stop
+    /// Whether the correction stroke `stroke` \[m\] is within `max_correction`; the reason to stop
     /// the run if not.
     pub fn check_stroke(&self, stroke: f64) -> Result<(), String> {
         if stroke.abs() > self.max_correction {
