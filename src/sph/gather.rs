@@ -1010,6 +1010,70 @@ mod tests {
         std::array::from_fn(|k| p.iter().map(|v| v[k]).collect())
     }
 
+    /// The bits of every fluid sum.
+    fn bits(o: &FluidOut) -> [u64; 8] {
+        [o.ax, o.az, o.drho, o.visc, o.gcx, o.gcz, o.divr, o.ddif].map(f64::to_bits)
+    }
+
+    /// The constants of a test with the kernel `k`, shifting and the free-surface band on or off.
+    fn consts(k: Wendland, shift: bool, surf: bool) -> Consts {
+        Consts {
+            k,
+            m: 0.4,
+            cv: 2.0 * 0.001 * 10.0 * k.h * 0.4,
+            km: 2.0 * 0.1 * k.h * 10.0 * 0.4,
+            eta2: 0.01 * k.h * k.h,
+            rhoh_per_m: if surf { 1000.0 * 9.81 / 100.0 } else { 0.0 },
+            shift,
+            surf,
+        }
+    }
+
+    /// For receiver `a`: [`gather_avx2`] equals [`gather_plain`] for the fluid–fluid and
+    /// fluid–wall terms and the ghost sums, over ranges of every length modulo four.
+    #[cfg(target_arch = "x86_64")]
+    fn ranges_agree(ff: &FluidFluid, fw: &FluidWall, g: &Ghost, a: usize, seed: u64) {
+        let (f, cs) = (&ff.f, &ff.c);
+        for len in 190..203 {
+            let r = 3..len;
+            for pair in 0..2 {
+                let mut p = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                let mut v = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                if pair == 0 {
+                    gather_plain(ff, &mut p, r.clone());
+                    // SAFETY: the caller checked that the CPU has AVX2.
+                    unsafe { gather_avx2(ff, &mut v, r.clone()) };
+                } else {
+                    gather_plain(fw, &mut p, r.clone());
+                    // SAFETY: as above.
+                    unsafe { gather_avx2(fw, &mut v, r.clone()) };
+                }
+                assert_eq!(bits(&p.o), bits(&v.o), "seed {seed} a {a} len {len}");
+                assert!(p.o.ax != 0.0 && p.o.drho != 0.0);
+            }
+            let (mut p, mut v) = (GhostAcc::new(0.001, -0.002), GhostAcc::new(0.001, -0.002));
+            gather_plain(g, &mut p, r.clone());
+            // SAFETY: as above.
+            unsafe { gather_avx2(g, &mut v, r.clone()) };
+            assert_eq!(format!("{:?}", p.s), format!("{:?}", v.s));
+        }
+    }
+
+    /// For receiver `a`: [`gather_columns`] over several columns (boundary then fluid range per
+    /// column, some empty), as the force pass calls it, equals the plain loops in sequence.
+    fn columns_agree(ff: &FluidFluid, fw: &FluidWall, a: usize, seed: u64) {
+        let (f, cs) = (&ff.f, &ff.c);
+        let cols = [(0..9, 9..70), (70..70, 70..131), (131..134, 134..203)];
+        let mut p = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+        let mut v = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+        for (rw, rf) in &cols {
+            gather_plain(fw, &mut p, rw.clone());
+            gather_plain(ff, &mut p, rf.clone());
+        }
+        gather_columns(fw, ff, &mut v, &cols);
+        assert_eq!(bits(&p.o), bits(&v.o), "columns: seed {seed} a {a}");
+    }
+
     /// The sums [`gather_avx2`] gives (blocks of four through [`Pair::add4`], the fluid terms in
     /// AVX2 lanes) are bit for bit those of [`gather_plain`], for the fluid–fluid terms with the
     /// free-surface band and shifting on and off, the fluid–wall terms and the ghost sums; over
@@ -1031,84 +1095,36 @@ mod tests {
                     pres: &c[5],
                     irho: &c[6],
                 };
+                let g = Ghost {
+                    x: &c[0],
+                    z: &c[1],
+                    u: &c[2],
+                    w: &c[3],
+                    rho: &c[4],
+                    k,
+                    m: 0.4,
+                };
                 for (shift, surf) in [(false, false), (true, true), (true, false)] {
-                    let cs = Consts {
-                        k,
-                        m: 0.4,
-                        cv: 2.0 * 0.001 * 10.0 * k.h * 0.4,
-                        km: 2.0 * 0.1 * k.h * 10.0 * 0.4,
-                        eta2: 0.01 * k.h * k.h,
-                        rhoh_per_m: if surf { 1000.0 * 9.81 / 100.0 } else { 0.0 },
-                        shift,
-                        surf,
-                    };
+                    let cs = consts(k, shift, surf);
+                    let (kgc, grad) = (&[][..], &[][..]);
                     let ff = FluidFluid {
                         f,
                         c: cs,
                         nb: 0,
-                        kgc: &[],
-                        grad: &[],
+                        kgc,
+                        grad,
                     };
+                    let (vu, vw) = (&c[3], &c[2]);
                     let fw = FluidWall {
                         f,
                         c: cs,
-                        vu: &c[3],
-                        vw: &c[2],
+                        vu,
+                        vw,
                         ccsph: false,
                     };
-                    let g = Ghost {
-                        x: &c[0],
-                        z: &c[1],
-                        u: &c[2],
-                        w: &c[3],
-                        rho: &c[4],
-                        k,
-                        m: 0.4,
-                    };
                     for a in [0usize, 5, 17] {
-                        for len in 190..203 {
-                            let r = 3..len;
-                            let bits = |o: &FluidOut| {
-                                [o.ax, o.az, o.drho, o.visc, o.gcx, o.gcz, o.divr, o.ddif]
-                                    .map(f64::to_bits)
-                            };
-                            for pair in 0..2 {
-                                let mut p = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
-                                let mut v = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
-                                if pair == 0 {
-                                    gather_plain(&ff, &mut p, r.clone());
-                                    // SAFETY: the CPU has AVX2.
-                                    unsafe { gather_avx2(&ff, &mut v, r.clone()) };
-                                } else {
-                                    gather_plain(&fw, &mut p, r.clone());
-                                    // SAFETY: as above.
-                                    unsafe { gather_avx2(&fw, &mut v, r.clone()) };
-                                }
-                                assert_eq!(bits(&p.o), bits(&v.o), "seed {seed} a {a} len {len}");
-                                assert!(p.o.ax != 0.0 && p.o.drho != 0.0);
-                            }
-                            let (mut p, mut v) =
-                                (GhostAcc::new(0.001, -0.002), GhostAcc::new(0.001, -0.002));
-                            gather_plain(&g, &mut p, r.clone());
-                            // SAFETY: as above.
-                            unsafe { gather_avx2(&g, &mut v, r.clone()) };
-                            assert_eq!(format!("{:?}", p.s), format!("{:?}", v.s));
-                        }
-                        // Several columns at once (boundary then fluid range per column, some
-                        // empty), as the force pass calls it.
-                        let cols = [(0..9, 9..70), (70..70, 70..131), (131..134, 134..203)];
-                        let mut p = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
-                        let mut v = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
-                        for (rw, rf) in &cols {
-                            gather_plain(&fw, &mut p, rw.clone());
-                            gather_plain(&ff, &mut p, rf.clone());
-                        }
-                        gather_columns(&fw, &ff, &mut v, &cols);
-                        let bits = |o: &FluidOut| {
-                            [o.ax, o.az, o.drho, o.visc, o.gcx, o.gcz, o.divr, o.ddif]
-                                .map(f64::to_bits)
-                        };
-                        assert_eq!(bits(&p.o), bits(&v.o), "columns: seed {seed} a {a}");
+                        ranges_agree(&ff, &fw, &g, a, seed);
+                        columns_agree(&ff, &fw, a, seed);
                     }
                 }
             }

@@ -449,9 +449,8 @@ impl Simulation {
         }
     }
 
-    /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary, DBC). Each particle
-    /// gathers ([`gather::Pair::gather`]) over the three contiguous column ranges of its neighbour
-    /// cells, boundary group then fluid group per column, in index order.
+    /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary, DBC), after the stages
+    /// they read (mDBC wall states, pressures, CCSPH tensors, Antuono's gradients).
     fn forces(&mut self) {
         self.walls();
         self.pressures();
@@ -464,10 +463,20 @@ impl Simulation {
         let (nb, n) = (self.p.nb, self.p.len());
         let mut fout = std::mem::take(&mut self.fout);
         fout.resize(n - nb, FluidOut::default());
-        let mut bdrho = std::mem::take(&mut self.bdrho);
-        bdrho.resize(nb, 0.0);
-        let (par, grid) = (self.par, self.grid);
-        let f = Fields {
+        self.fluid_forces(&mut fout);
+        self.fout = fout;
+        if self.par.boundary == BoundaryModel::Dbc {
+            let mut bdrho = std::mem::take(&mut self.bdrho);
+            bdrho.resize(nb, 0.0);
+            self.wall_density_rates(&mut bdrho);
+            self.bdrho = bdrho;
+        }
+        self.added_mass();
+    }
+
+    /// The per-particle fields the gathers read.
+    fn fields(&self) -> Fields<'_> {
+        Fields {
             x: &self.p.x,
             z: &self.p.z,
             u: &self.p.u,
@@ -475,8 +484,13 @@ impl Simulation {
             rho: &self.p.rho,
             pres: &self.pres,
             irho: &self.inv_rho,
-        };
-        let c = Consts {
+        }
+    }
+
+    /// The constants of the pair terms.
+    fn consts(&self) -> Consts {
+        let par = &self.par;
+        Consts {
             k: par.kernel,
             m: par.mass,
             cv: 2.0 * par.alpha_c0_h * par.mass,
@@ -485,7 +499,16 @@ impl Simulation {
             rhoh_per_m: par.rhoh_per_m,
             shift: par.shifting > 0.0 || par.diffusion_surface > 0.0,
             surf: par.diffusion_surface > 0.0,
-        };
+        }
+    }
+
+    /// The forces on every fluid particle (`out[a − nb]`): each gathers
+    /// ([`gather_columns`]) over the three contiguous column ranges of its neighbour cells,
+    /// boundary group then fluid group per column, in index order; then the diffusion's
+    /// free-surface band weight.
+    fn fluid_forces(&self, out: &mut [FluidOut]) {
+        let (par, grid, nb) = (self.par, self.grid, self.p.nb);
+        let (f, c) = (self.fields(), self.consts());
         let (kgc, grad): (&[[f64; 3]], &[(f64, f64)]) = (
             if par.ccsph { &self.kgc } else { &[] },
             if par.antuono { &self.grad } else { &[] },
@@ -505,7 +528,7 @@ impl Simulation {
             ccsph: par.ccsph,
         };
         let (sb, sf) = (&self.start_b, &self.start_f);
-        par_fill(&mut fout, nb, |a| {
+        par_fill(out, nb, |a| {
             let ka = kgc.get(a - nb).copied().unwrap_or([1.0, 0.0, 1.0]);
             let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
             let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
@@ -529,21 +552,21 @@ impl Simulation {
             }
             o
         });
-        if par.boundary == BoundaryModel::Dbc {
-            let wf = WallFluid { f, c };
-            par_fill(&mut bdrho, 0, |a| {
-                let mut acc = WallAcc::new(&f, &c, a);
-                let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
-                for &(lo, hi) in &ranges[..nr] {
-                    let range = nb + sf[lo] as usize..nb + sf[hi + 1] as usize;
-                    wf.gather(&mut acc, range);
-                }
-                acc.drho
-            });
-        }
-        self.fout = fout;
-        self.bdrho = bdrho;
-        self.added_mass();
+    }
+
+    /// The density rate of every dynamic boundary particle (DBC) over its fluid neighbours.
+    fn wall_density_rates(&self, out: &mut [f64]) {
+        let (grid, nb, sf) = (self.grid, self.p.nb, &self.start_f);
+        let (f, c) = (self.fields(), self.consts());
+        let wf = WallFluid { f, c };
+        par_fill(out, 0, |a| {
+            let mut acc = WallAcc::new(&f, &c, a);
+            let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
+            for &(lo, hi) in &ranges[..nr] {
+                wf.gather(&mut acc, nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
+            }
+            acc.drho
+        });
     }
 
     /// Divide the fluid's accelerations inside a canopy by its added-mass factors (the Morison
