@@ -3,8 +3,9 @@
 //! it; symmetric about 0 at
 //! ±max|u| of the fluid in view, with a colour bar), boundary particles grey, and the vegetation
 //! canopies outlined (patch x range × bed to canopy top; the drag height dashed where an
-//! effective height differs). The view can be cropped to an x range (`output.png_x`); the
-//! vertical exaggeration of the picture is computed and stated in the caption.
+//! effective height differs), the free surface outlined (the top of the fluid in each column of
+//! width dp). The view can be cropped to an x range (`output.png_x`); the vertical exaggeration
+//! of the picture is computed and stated in the caption.
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -25,7 +26,7 @@ pub struct CanopyOutline {
 pub struct Frame<'a> {
     /// Simulated time \[s\].
     pub t: f64,
-    /// Particle spacing \[m\] (each particle is a filled square of this side).
+    /// Particle spacing \[m\] (each particle is drawn as a filled square of 1.3 dp).
     pub dp: f64,
     /// Positions \[m\].
     pub x: &'a [f64],
@@ -122,7 +123,7 @@ impl View {
 
     fn caption(&self, f: &Frame) -> String {
         format!(
-            "t = {:.3} s   horizontal velocity u (colour bar){}{}{}",
+            "t = {:.3} s   horizontal velocity u (colour bar), free surface outlined{}{}{}",
             f.t,
             if (self.exaggeration - 1.0).abs() > 0.01 {
                 format!("   vertical exaggeration x{:.1}", self.exaggeration)
@@ -183,10 +184,44 @@ pub fn draw(path: &Path, f: &Frame) -> anyhow::Result<()> {
             c.filled(),
         )
     }))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        free_surface(f, &v.idx),
+        ShapeStyle::from(&RGBColor(25, 25, 25)).stroke_width(2),
+    )))?;
     canopies(&mut chart, f.canopies, v.x)?;
     colour_bar(&bar, v.umax)?;
     root.present()?;
     Ok(())
+}
+
+/// The free surface of the fluid particles `idx` of `f`: in each column of width dp (from the
+/// leftmost fluid particle), the top (`z + dp/2`) of the highest particle in it and its two
+/// neighbouring columns, at the column's centre, in increasing x; columns without fluid are left
+/// out (the line joins across them).
+fn free_surface(f: &Frame, idx: &[usize]) -> Vec<(f64, f64)> {
+    let fluid = || idx.iter().copied().filter(|&i| f.kind[i] == 1);
+    let Some(x0) = fluid().map(|i| f.x[i]).reduce(f64::min) else {
+        return Vec::new();
+    };
+    let col = |i: usize| ((f.x[i] - x0) / f.dp + 0.5).floor() as usize;
+    let n = fluid().map(col).max().unwrap_or(0) + 1;
+    let mut top = vec![f64::NEG_INFINITY; n];
+    for i in fluid() {
+        let c = col(i);
+        top[c] = top[c].max(f.z[i] + 0.5 * f.dp);
+    }
+    // The highest of each column and its two neighbours: the particles are not on a lattice, and
+    // a column of width dp may miss its top row by chance (a notch that is not in the flow).
+    (0..n)
+        .filter(|&c| top[c].is_finite())
+        .map(|c| {
+            let z = top[c.saturating_sub(1)..(c + 2).min(n)]
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            (x0 + c as f64 * f.dp, z)
+        })
+        .collect()
 }
 
 /// The canopy outlines (bed to top, the drag height dashed), clipped to the x range.
@@ -299,6 +334,50 @@ mod tests {
         frame.crop = Some((20.0, 30.0));
         let e = draw(&dir.path().join("e.png"), &frame).unwrap_err();
         assert!(e.to_string().contains("no particle inside"), "{e}");
+    }
+
+    /// The outline of a lattice whose columns stand 3 to 7 particles high (a slope, and one
+    /// column left empty) runs along the highest top (particle + dp/2) of each column and its
+    /// neighbours, boundary particles above the fluid not counted.
+    #[test]
+    fn free_surface_follows_the_top_of_each_column() {
+        let dp = 0.1;
+        let (mut x, mut z, mut kind) = (vec![], vec![], vec![]);
+        for c in 0..10 {
+            let rows = if c == 6 { 0 } else { 3 + c % 5 };
+            for r in 0..rows {
+                x.push(1.0 + dp * c as f64 + 0.01 * (r % 2) as f64);
+                z.push(dp * r as f64);
+                kind.push(1);
+            }
+            x.push(1.0 + dp * c as f64);
+            z.push(2.0);
+            kind.push(0);
+        }
+        let u = vec![0.0; x.len()];
+        let frame = Frame {
+            t: 0.0,
+            dp,
+            x: &x,
+            z: &z,
+            u: &u,
+            kind: &kind,
+            canopies: &[],
+            crop: None,
+        };
+        let idx: Vec<usize> = (0..x.len()).collect();
+        let line = free_surface(&frame, &idx);
+        assert_eq!(line.len(), 9);
+        let height = |c: usize| if c == 6 || c > 9 { 0 } else { 3 + c % 5 };
+        for &(xs, zs) in &line {
+            let c = ((xs - 1.0) / dp).round() as usize;
+            let rows = (c.saturating_sub(1)..=c + 1).map(height).max().unwrap();
+            let want = dp * rows as f64 - dp + 0.5 * dp;
+            assert!(
+                c != 6 && (zs - want).abs() < 1e-12,
+                "column {c}: {zs} vs {want}"
+            );
+        }
     }
 
     #[test]
