@@ -20,6 +20,7 @@
 //!   lengths (2h = 2 coefh √2 dp) has no full kernel of fluid above the bed to scan from, and
 //!   reads noise or a dry bed (on the quick tier's 1:30 beach, h/dp 8 offshore, it read Hrms up to
 //!   0.3 m in 0.24 m of water).
+use super::wavemaker::Wavemaker;
 use super::Case;
 use super::CaseError;
 use crate::theory::dispersion::{biesel, wavenumber, Dispersion};
@@ -53,13 +54,32 @@ pub fn viscous_loss_per_m(alpha: f64, h: f64, c0: f64, period: f64, depth: f64) 
 
 /// Errors for what cannot run, warnings for what runs badly (module doc).
 pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
-    let depth = case.flume.depth;
-    let wm = &case.wavemaker;
-    let (field, height, period) = match (wm.height(), wm.period(), wm.hs(), wm.tp()) {
-        (Some(h), Some(t), _, _) => ("wavemaker.height", h, t),
-        (_, _, Some(hs), Some(tp)) => ("wavemaker.hs", hs, tp),
-        _ => return Ok(Vec::new()),
+    let Some((field, height, period)) = paddle_wave(&case.wavemaker) else {
+        return Ok(Vec::new());
     };
+    let depth = case.flume.depth;
+    refuse_breaking(field, height, period, depth)?;
+    let k = wavenumber(2.0 * PI / period, depth);
+    refuse_long_stroke(case, field, height, k)?;
+    let mut warnings = Vec::new();
+    warnings.extend(short_wave_warning(case, period, k));
+    warnings.extend(damping_zone_warnings(case));
+    warnings.extend(shallow_gauge_warnings(case));
+    Ok(warnings)
+}
+
+/// The wave the limits are checked for: the field it comes from, its height and period (a
+/// regular wave's H and T, an irregular sea's Hs and Tp); `None` for a paddle without one.
+fn paddle_wave(wm: &Wavemaker) -> Option<(&'static str, f64, f64)> {
+    match (wm.height(), wm.period(), wm.hs(), wm.tp()) {
+        (Some(h), Some(t), _, _) => Some(("wavemaker.height", h, t)),
+        (_, _, Some(hs), Some(tp)) => Some(("wavemaker.hs", hs, tp)),
+        _ => None,
+    }
+}
+
+/// Refuse a wave higher than [`breaking_height`] at the paddle's depth.
+fn refuse_breaking(field: &str, height: f64, period: f64, depth: f64) -> Result<(), CaseError> {
     let hb = breaking_height(period, depth);
     if height > hb {
         return Err(CaseError::new(
@@ -71,8 +91,12 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
             ),
         ));
     }
-    let k = wavenumber(2.0 * PI / period, depth);
-    let half_stroke = height / (2.0 * biesel(k * depth));
+    Ok(())
+}
+
+/// Refuse a wave whose piston amplitude (Biésel, wavenumber `k`) reaches half the flume length.
+fn refuse_long_stroke(case: &Case, field: &str, height: f64, k: f64) -> Result<(), CaseError> {
+    let half_stroke = height / (2.0 * biesel(k * case.flume.depth));
     if half_stroke >= 0.5 * case.flume.length {
         return Err(CaseError::new(
             field,
@@ -84,23 +108,35 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
             ),
         ));
     }
-    let mut warnings = Vec::new();
+    Ok(())
+}
+
+/// The warning for a wavelength (wavenumber `k`) under [`MIN_WAVELENGTH_DP`] particle spacings,
+/// with the loss per metre the artificial viscosity alone causes.
+fn short_wave_warning(case: &Case, period: f64, k: f64) -> Option<String> {
+    let depth = case.flume.depth;
     let wavelength = 2.0 * PI / k;
     let dp = case.particles.dp;
-    if wavelength < MIN_WAVELENGTH_DP * dp {
-        let num = &case.numerics;
-        let h = num.coefh * std::f64::consts::SQRT_2 * dp;
-        let c0 = num.coefsound * (crate::G * depth).sqrt();
-        let loss = viscous_loss_per_m(num.viscosity, h, c0, period, depth);
-        warnings.push(format!(
-            "wavemaker period {period} s: wavelength {wavelength:.3} m is {:.1} dp, under \
-             {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): expect the wave to lose more than \
-             {loss:.1} % of its height per metre (the artificial viscosity's decay at \
-             numerics.viscosity = {}; shorter waves lose more than that rate)",
-            wavelength / dp,
-            num.viscosity
-        ));
+    if wavelength >= MIN_WAVELENGTH_DP * dp {
+        return None;
     }
+    let num = &case.numerics;
+    let h = num.coefh * std::f64::consts::SQRT_2 * dp;
+    let c0 = num.coefsound * (crate::G * depth).sqrt();
+    let loss = viscous_loss_per_m(num.viscosity, h, c0, period, depth);
+    Some(format!(
+        "wavemaker period {period} s: wavelength {wavelength:.3} m is {:.1} dp, under \
+         {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): expect the wave to lose more than \
+         {loss:.1} % of its height per metre (the artificial viscosity's decay at \
+         numerics.viscosity = {}; shorter waves lose more than that rate)",
+        wavelength / dp,
+        num.viscosity
+    ))
+}
+
+/// A warning for each gauge (other than a drag-power gauge) inside the damping zone.
+fn damping_zone_warnings(case: &Case) -> Vec<String> {
+    let mut warnings = Vec::new();
     if let Some(d) = &case.flume.damping {
         for g in case
             .gauges
@@ -116,9 +152,17 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
             }
         }
     }
+    warnings
+}
+
+/// A warning for each SWL elevation gauge where the still water is shallower than two
+/// smoothing lengths.
+fn shallow_gauge_warnings(case: &Case) -> Vec<String> {
+    let dp = case.particles.dp;
     // The SWL gauge scans up from bed + h (`crate::sph::gauges::elevation`): in still water
     // shallower than 2h it has no full kernel of fluid to start from and reads noise or a dry bed.
     let h = case.numerics.coefh * std::f64::consts::SQRT_2 * dp;
+    let mut warnings = Vec::new();
     for g in case
         .gauges
         .iter()
@@ -138,7 +182,7 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
             ));
         }
     }
-    Ok(warnings)
+    warnings
 }
 
 #[cfg(test)]
