@@ -215,6 +215,25 @@ pub fn write_round(
     runs: &[String],
     waiting: usize,
 ) -> anyhow::Result<PathBuf> {
+    check_sbatch_path(dir)?;
+    let n = plan.rounds;
+    let list = dir.join(format!("round{n}.runs"));
+    std::fs::write(&list, runs.join("\n") + "\n")?;
+    std::fs::create_dir_all(dir.join("logs"))?;
+    let then = after_round(dir, plan, waiting);
+    let script = round_script(dir, plan, &list, runs, &then);
+    let path = dir.join(format!("round{n}.sbatch"));
+    std::fs::write(&path, script)?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755))?;
+    }
+    Ok(path)
+}
+
+/// Refuse a plan folder whose path cannot go into `#SBATCH` lines (whitespace, quotes, `%`).
+fn check_sbatch_path(dir: &Path) -> anyhow::Result<()> {
     let bad = |p: &Path| {
         p.to_string_lossy()
             .chars()
@@ -227,11 +246,13 @@ pub fn write_round(
             dir.display()
         );
     }
-    let n = plan.rounds;
-    let list = dir.join(format!("round{n}.runs"));
-    std::fs::write(&list, runs.join("\n") + "\n")?;
-    std::fs::create_dir_all(dir.join("logs"))?;
-    let then = if waiting > 0 {
+    Ok(())
+}
+
+/// What to do when round `plan.rounds` has ended (the script's "Then:" comment): plan again if
+/// `waiting` runs wait for it, else collect the reports.
+fn after_round(dir: &Path, plan: &PlanFile, waiting: usize) -> String {
+    if waiting > 0 {
         format!(
             "{waiting} more run(s) use calibrations measured on these runs: when this\n\
              # array has ended, plan again (the same command) and submit the round it writes."
@@ -243,8 +264,14 @@ pub fn write_round(
             dir.display(),
             plan.options()
         )
-    };
-    let script = format!(
+    }
+}
+
+/// The job-array script of round `plan.rounds`: one task per line of `list` (`runs`), each a
+/// `meadow validate --task`; `then` is what to do after it.
+fn round_script(dir: &Path, plan: &PlanFile, list: &Path, runs: &[String], then: &str) -> String {
+    let n = plan.rounds;
+    format!(
         r#"#!/bin/bash
 # meadow validate, round {n} of the plan in {dir}: one array task per line of
 # {list} ({count} run(s); task i makes line i + 1), each one solver run
@@ -284,15 +311,7 @@ exec "$MEADOW" validate --root "$ROOT" --task "$PLAN/$RUN" --threads "${{SLURM_C
         meadow = sh_quote(&plan.meadow),
         root = sh_quote(&plan.root),
         plan_q = sh_quote(dir),
-    );
-    let path = dir.join(format!("round{n}.sbatch"));
-    std::fs::write(&path, script)?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755))?;
-    }
-    Ok(path)
+    )
 }
 
 /// The runs round `n` of the plan in `dir` listed (empty if it has no list).
