@@ -67,7 +67,56 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
     let r = RunResult::load_dir(dir)?;
     let regular = r.case.wavemaker.height().is_some();
     let period = target_period(&r);
-    let depth = r.case.flume.depth;
+    let gauges = analysed_gauges(&r)?;
+    let (t0, end) = analysis_window(&r, &gauges, period)?;
+    let analysis = Analysis {
+        t_start: Some(t0),
+        ..Default::default()
+    };
+    let runs = BTreeMap::from([("run".to_string(), r)]);
+    let planned = BTreeSet::new();
+    let ctx = Ctx {
+        runs: &runs,
+        planned: &planned,
+        analysis: &analysis,
+    };
+    let r = &runs["run"];
+    let lines = gauge_answers(&ctx, r, &gauges, regular)?;
+    let kr = if !regular {
+        Err("irregular waves: see `meadow reflection`".to_string())
+    } else if gauges.len() < 2 {
+        Err("one gauge: two are needed".to_string())
+    } else {
+        reflection(r, &gauges, t0, end)
+    };
+    let target = r
+        .case
+        .wavemaker
+        .height()
+        .or(r.case.wavemaker.hs())
+        .unwrap_or(f64::NAN);
+    draw_figures(&ctx, r, dir, &gauges, regular, target)?;
+    Ok(Answer {
+        height_kind: if regular { "H1 = 2a1" } else { "Hm0" },
+        period_kind: if regular { "T (zero-crossing)" } else { "Tp" },
+        target_height: target,
+        target_period: period,
+        window: (t0, end),
+        gauges: lines,
+        kr: kr.as_ref().ok().copied(),
+        kr_note: kr.err(),
+        mass_error: r
+            .summary
+            .as_ref()
+            .ok()
+            .and_then(|s| s.as_ref().map(|s| s.mass_error)),
+        figures: figures_written(dir),
+    })
+}
+
+/// The elevation gauges outside the damping zone that have a record (name, x), in the case's
+/// order; an error if there is none.
+fn analysed_gauges(r: &RunResult) -> Result<Vec<(String, f64)>, String> {
     let damp = r
         .case
         .flume
@@ -84,8 +133,18 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
     if gauges.is_empty() {
         return Err("no elevation gauge outside the damping zone".into());
     }
+    Ok(gauges)
+}
+
+/// The analysis window (module doc): from when the ramp and the wave front have passed the
+/// farthest of `gauges` to the record's end; an error if that leaves under 4 periods.
+fn analysis_window(
+    r: &RunResult,
+    gauges: &[(String, f64)],
+    period: f64,
+) -> Result<(f64, f64), String> {
     let x_far = gauges.iter().map(|g| g.1).fold(0.0, f64::max);
-    let cg = Dispersion::from_period(period, depth).group_velocity;
+    let cg = Dispersion::from_period(period, r.case.flume.depth).group_velocity;
     let t0 = r.case.wavemaker.ramp + x_far / cg + 2.0 * period;
     let end = r.record.end();
     if end - t0 < 4.0 * period {
@@ -95,20 +154,19 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
             4.0 * period
         ));
     }
-    let analysis = Analysis {
-        t_start: Some(t0),
-        ..Default::default()
-    };
-    let runs = BTreeMap::from([("run".to_string(), r)]);
-    let planned = BTreeSet::new();
-    let ctx = Ctx {
-        runs: &runs,
-        planned: &planned,
-        analysis: &analysis,
-    };
-    let r = &runs["run"];
+    Ok((t0, end))
+}
+
+/// Each gauge's measured height and period over the context's window: 2a₁ and the mean
+/// zero-crossing period for a regular wave, Hm0 and Tp over the wavemaker's band otherwise.
+fn gauge_answers(
+    ctx: &Ctx,
+    r: &RunResult,
+    gauges: &[(String, f64)],
+    regular: bool,
+) -> Result<Vec<GaugeAnswer>, String> {
     let mut lines = Vec::new();
-    for (g, x) in &gauges {
+    for (g, x) in gauges {
         let (height, per) = if regular {
             (2.0 * ctx.harmonic(r, g, 1)?, ctx.crossings(r, g)?.tz)
         } else {
@@ -123,22 +181,22 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
             period: per,
         });
     }
-    let kr = if !regular {
-        Err("irregular waves: see `meadow reflection`".to_string())
-    } else if gauges.len() < 2 {
-        Err("one gauge: two are needed".to_string())
-    } else {
-        reflection(r, &gauges, t0, end)
-    };
+    Ok(lines)
+}
+
+/// Draw the run's figures into `dir`: the validation's run figures and the heights along the
+/// flume against the paddle's `target` at every gauge.
+fn draw_figures(
+    ctx: &Ctx,
+    r: &RunResult,
+    dir: &Path,
+    gauges: &[(String, f64)],
+    regular: bool,
+    target: f64,
+) -> Result<(), String> {
     let names = ["run".to_string()];
-    figures::run_figures(&ctx, "run", r).map_err(|e| format!("figures: {e}"))?;
+    figures::run_figures(ctx, "run", r).map_err(|e| format!("figures: {e}"))?;
     let measure = if regular { Measure::H1 } else { Measure::Hm0 };
-    let target = r
-        .case
-        .wavemaker
-        .height()
-        .or(r.case.wavemaker.hs())
-        .unwrap_or(f64::NAN);
     let targets: Vec<figures::HeightReference> = gauges
         .iter()
         .map(|(_, x)| figures::HeightReference {
@@ -150,14 +208,19 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
         })
         .collect();
     figures::heights_along_flume(
-        &ctx,
+        ctx,
         &dir.join("heights_along_flume.png"),
         measure,
         &[(String::new(), names.to_vec())],
         &BTreeMap::new(),
         &targets,
     )
-    .map_err(|e| format!("figures: {e}"))?;
+    .map_err(|e| format!("figures: {e}"))
+}
+
+/// The figures in the run folder `dir` (relative paths): the three the answer draws, the last
+/// snapshot PNG and the ParaView series, those that exist.
+fn figures_written(dir: &Path) -> Vec<String> {
     let mut figs: Vec<String> = ["timeseries.png", "spectra.png", "heights_along_flume.png"]
         .iter()
         .filter(|f| dir.join(f).is_file())
@@ -169,22 +232,7 @@ pub fn answer(dir: &Path) -> Result<Answer, String> {
     if dir.join("snapshots.pvd").is_file() {
         figs.push("snapshots.pvd (ParaView)".into());
     }
-    Ok(Answer {
-        height_kind: if regular { "H1 = 2a1" } else { "Hm0" },
-        period_kind: if regular { "T (zero-crossing)" } else { "Tp" },
-        target_height: target,
-        target_period: period,
-        window: (t0, end),
-        gauges: lines,
-        kr: kr.as_ref().ok().copied(),
-        kr_note: kr.err(),
-        mass_error: r
-            .summary
-            .as_ref()
-            .ok()
-            .and_then(|s| s.as_ref().map(|s| s.mass_error)),
-        figures: figs,
-    })
+    figs
 }
 
 /// |Z_R| / |Z_I| of the regular wave over the gauges.
