@@ -16,10 +16,12 @@ use super::config::{CalibrationDef, CaseConfig, RunDef};
 use super::evaluate::{run_name, Ctx};
 use super::plan::Plan;
 use super::record::RunResult;
-use super::{figures, reuse, CaseReport, CheckResult, Options, RunFailure};
+use super::{figures, reuse, CaseReport, CheckResult, Options, RunFailure, Tier};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::Sender;
 use std::sync::{Condvar, Mutex};
+use std::thread::Scope;
 
 /// Solver slots shared by the cases of one invocation: at most `n` runs at once, handed to the
 /// lowest waiting key (case index, run index in its plan) first.
@@ -125,116 +127,229 @@ pub fn run_case_in(
 ) -> anyhow::Result<CaseReport> {
     let tier = opts.tier;
     if !cfg.has_checks(tier) {
-        // Nothing this case measures is resolved in this tier (its README says why).
-        return Ok(CaseReport {
-            name: cfg.name.clone(),
-            tier,
-            description: format!("{} (no {tier}-tier checks: not run)", cfg.description),
-            status: "ok".into(),
-            checks: Vec::new(),
-            not_selected: Vec::new(),
-            run_seconds: BTreeMap::new(),
-        });
+        return Ok(not_run(cfg, tier));
     }
     let select = opts.rows.get(&cfg.name).map(|v| v.as_slice());
     let plan = Plan::new(cfg, tier, select).map_err(|e| anyhow::anyhow!("{}: {e}", cfg.name))?;
     let mut ex = Execution::new(cfg, opts, &plan)?;
-    let jobs = jobs(cfg, &plan);
-    let mut row_vars = row_vars(cfg, &plan);
-    #[derive(Clone, Copy, PartialEq)]
-    enum State {
-        Waiting,
-        Running,
-        Done,
-    }
-    let mut state = vec![State::Waiting; jobs.len()];
+    let mut schedule = Schedule::new(cfg, &plan);
     std::thread::scope(|s| -> anyhow::Result<()> {
         let (tx, rx) = std::sync::mpsc::channel::<Finished>();
-        let mut pending: BTreeMap<usize, (String, PathBuf, String)> = BTreeMap::new();
+        let launcher = Launcher {
+            slots,
+            case_index,
+            case_name: &cfg.name,
+            case_dir: &cfg.dir,
+            opts,
+            tx,
+        };
         loop {
-            // Start, in plan order, every job whose calibrations are measured. If none can start
-            // and none runs, the rest wait on something that will not come (a calibration on a
-            // run that is not made, or on itself): start the first, whose assembly then fails
-            // naming the missing variable.
-            let mut progressed = false;
-            for j in 0..jobs.len() {
-                let ready = jobs[j].after.iter().all(|&k| state[k] == State::Done);
-                let stuck = !progressed && pending.is_empty();
-                let forced = stuck
-                    && j == state
-                        .iter()
-                        .position(|x| *x == State::Waiting)
-                        .unwrap_or(usize::MAX);
-                if state[j] != State::Waiting || !(ready || forced) {
-                    continue;
-                }
-                progressed = true;
-                let job = &jobs[j];
-                let mut vars = row_vars[job.row_index].clone();
-                vars.extend(ex.shared.clone());
-                match ex.prepare(j, job, &vars)? {
-                    Prepared::Settled => {
-                        ex.calibrate(j, job, &mut row_vars[job.row_index])?;
-                        state[j] = State::Done;
-                    }
-                    Prepared::Run { text, name, dir } => {
-                        state[j] = State::Running;
-                        let (tx, opts, case_dir) = (tx.clone(), ex.opts, &cfg.dir);
-                        let (t, n, d) = (text.clone(), name.clone(), dir.clone());
-                        let label = format!("{}/{name}", cfg.name);
-                        s.spawn(move || {
-                            let _slot = slots.acquire((case_index, j));
-                            if !opts.reads_back {
-                                eprintln!("{label}: started ({} thread(s))", opts.threads);
-                            }
-                            let t0 = std::time::Instant::now();
-                            let r = (opts.runner)(&t, &n, case_dir, &d, opts.threads);
-                            let secs = t0.elapsed().as_secs_f64();
-                            match (&r, opts.reads_back) {
-                                (Ok(()), true) => eprintln!("{label}: read back"),
-                                (Err(_), true) => {
-                                    eprintln!("{label}: could not be read back (see the report)")
-                                }
-                                _ => eprintln!("{label}: finished in {secs:.0} s"),
-                            }
-                            let _ = tx.send((j, secs, r));
-                        });
-                        pending.insert(j, (text, dir, name));
-                    }
-                }
-            }
-            if progressed {
+            if schedule.start_ready(&mut ex, &launcher, s)? {
                 continue;
             }
-            if pending.is_empty() {
+            if schedule.pending.is_empty() {
                 break;
             }
-            let (j, secs, outcome) = rx.recv().expect("a running job reports");
-            let (text, dir, name) = pending.remove(&j).expect("the job was running");
-            state[j] = State::Done;
-            let job = &jobs[j];
-            match outcome {
-                Ok(()) => {
-                    ex.run_seconds.insert(name.clone(), secs);
-                    if ex.load(j, &name, &dir, &text) {
-                        ex.calibrate(j, job, &mut row_vars[job.row_index])?;
-                    }
-                }
-                Err(f) => ex.failures.push((j, format!("{name}: {}", f.0))),
-            }
+            let finished = rx.recv().expect("a running job reports");
+            schedule.record(&mut ex, finished)?;
         }
         Ok(())
     })?;
-    let rows_done: Vec<(Option<String>, Vars)> = plan
-        .rows
-        .iter()
-        .zip(row_vars)
-        .map(|(row, mut vars)| {
-            vars.extend(ex.shared.clone());
-            (row.clone(), vars)
-        })
-        .collect();
+    let rows_done = schedule.rows_done(&plan, &ex.shared);
     Ok(ex.finish(&rows_done))
+}
+
+/// The report of a case with no checks in `tier`: nothing is run.
+fn not_run(cfg: &CaseConfig, tier: Tier) -> CaseReport {
+    // Nothing this case measures is resolved in this tier (its README says why).
+    CaseReport {
+        name: cfg.name.clone(),
+        tier,
+        description: format!("{} (no {tier}-tier checks: not run)", cfg.description),
+        status: "ok".into(),
+        checks: Vec::new(),
+        not_selected: Vec::new(),
+        run_seconds: BTreeMap::new(),
+    }
+}
+
+/// Where a job of [`run_case_in`] is.
+#[derive(Clone, Copy, PartialEq)]
+enum JobState {
+    /// Not started: waiting for the calibrations its overrides use.
+    Waiting,
+    /// Its run is on a solver thread.
+    Running,
+    /// Settled: read back (its calibrations evaluated) or failed.
+    Done,
+}
+
+/// One case's jobs while [`run_case_in`] makes them.
+struct Schedule<'a> {
+    jobs: Vec<Job<'a>>,
+    /// Each row's variables, its calibrations added as they are measured.
+    row_vars: Vec<Vars>,
+    state: Vec<JobState>,
+    /// The runs on solver threads, by job: case text, run folder, run name.
+    pending: BTreeMap<usize, (String, PathBuf, String)>,
+}
+
+/// What a solver thread of one case needs: the slots and this case's key among the cases, its
+/// name (for the progress lines), folder and options, and where to report the outcome.
+struct Launcher<'a> {
+    slots: &'a Slots,
+    case_index: usize,
+    case_name: &'a str,
+    case_dir: &'a Path,
+    opts: &'a Options<'a>,
+    tx: Sender<Finished>,
+}
+
+impl<'a> Schedule<'a> {
+    /// Every job of `plan` waiting, with its row's variables before any calibration.
+    fn new(cfg: &'a CaseConfig, plan: &Plan) -> Self {
+        let jobs = jobs(cfg, plan);
+        let row_vars = row_vars(cfg, plan);
+        let state = vec![JobState::Waiting; jobs.len()];
+        Schedule {
+            jobs,
+            row_vars,
+            state,
+            pending: BTreeMap::new(),
+        }
+    }
+
+    /// Start, in plan order, every waiting job whose calibrations are measured; true if any
+    /// started.
+    fn start_ready<'l, 'scope, 'env>(
+        &mut self,
+        ex: &mut Execution,
+        launcher: &Launcher<'l>,
+        scope: &'scope Scope<'scope, 'env>,
+    ) -> anyhow::Result<bool>
+    where
+        'l: 'scope,
+    {
+        // If none can start and none runs, the rest wait on something that will not come (a
+        // calibration on a run that is not made, or on itself): start the first, whose assembly
+        // then fails naming the missing variable.
+        let mut progressed = false;
+        for j in 0..self.jobs.len() {
+            let ready = self.jobs[j]
+                .after
+                .iter()
+                .all(|&k| self.state[k] == JobState::Done);
+            let stuck = !progressed && self.pending.is_empty();
+            let forced = stuck
+                && j == self
+                    .state
+                    .iter()
+                    .position(|x| *x == JobState::Waiting)
+                    .unwrap_or(usize::MAX);
+            if self.state[j] != JobState::Waiting || !(ready || forced) {
+                continue;
+            }
+            progressed = true;
+            self.start(j, ex, launcher, scope)?;
+        }
+        Ok(progressed)
+    }
+
+    /// Assemble job `j` with its row's and the shared variables: settle it here (reused or
+    /// failed; its calibrations evaluated) or hand its run to a solver thread.
+    fn start<'l, 'scope, 'env>(
+        &mut self,
+        j: usize,
+        ex: &mut Execution,
+        launcher: &Launcher<'l>,
+        scope: &'scope Scope<'scope, 'env>,
+    ) -> anyhow::Result<()>
+    where
+        'l: 'scope,
+    {
+        let job = &self.jobs[j];
+        let mut vars = self.row_vars[job.row_index].clone();
+        vars.extend(ex.shared.clone());
+        match ex.prepare(j, job, &vars)? {
+            Prepared::Settled => {
+                ex.calibrate(j, job, &mut self.row_vars[job.row_index])?;
+                self.state[j] = JobState::Done;
+            }
+            Prepared::Run { text, name, dir } => {
+                self.state[j] = JobState::Running;
+                launcher.spawn(scope, j, text.clone(), name.clone(), dir.clone());
+                self.pending.insert(j, (text, dir, name));
+            }
+        }
+        Ok(())
+    }
+
+    /// Record a run that ended: read it back and evaluate its calibrations, or record why it
+    /// failed.
+    fn record(&mut self, ex: &mut Execution, (j, secs, outcome): Finished) -> anyhow::Result<()> {
+        let (text, dir, name) = self.pending.remove(&j).expect("the job was running");
+        self.state[j] = JobState::Done;
+        let job = &self.jobs[j];
+        match outcome {
+            Ok(()) => {
+                ex.run_seconds.insert(name.clone(), secs);
+                if ex.load(j, &name, &dir, &text) {
+                    ex.calibrate(j, job, &mut self.row_vars[job.row_index])?;
+                }
+            }
+            Err(f) => ex.failures.push((j, format!("{name}: {}", f.0))),
+        }
+        Ok(())
+    }
+
+    /// Each planned row with its variables once every job is settled: its own calibrations
+    /// and the `shared` ones.
+    fn rows_done(self, plan: &Plan, shared: &Vars) -> Vec<(Option<String>, Vars)> {
+        plan.rows
+            .iter()
+            .zip(self.row_vars)
+            .map(|(row, mut vars)| {
+                vars.extend(shared.clone());
+                (row.clone(), vars)
+            })
+            .collect()
+    }
+}
+
+impl<'a> Launcher<'a> {
+    /// Run job `j` (`text` as run `name` into `dir`) on a thread of `scope` once it has a slot,
+    /// print its progress lines and send its outcome.
+    fn spawn<'scope, 'env>(
+        &self,
+        scope: &'scope Scope<'scope, 'env>,
+        j: usize,
+        text: String,
+        name: String,
+        dir: PathBuf,
+    ) where
+        'a: 'scope,
+    {
+        let (tx, opts, case_dir) = (self.tx.clone(), self.opts, self.case_dir);
+        let (slots, key) = (self.slots, (self.case_index, j));
+        let label = format!("{}/{name}", self.case_name);
+        scope.spawn(move || {
+            let _slot = slots.acquire(key);
+            if !opts.reads_back {
+                eprintln!("{label}: started ({} thread(s))", opts.threads);
+            }
+            let t0 = std::time::Instant::now();
+            let r = (opts.runner)(&text, &name, case_dir, &dir, opts.threads);
+            let secs = t0.elapsed().as_secs_f64();
+            match (&r, opts.reads_back) {
+                (Ok(()), true) => eprintln!("{label}: read back"),
+                (Err(_), true) => {
+                    eprintln!("{label}: could not be read back (see the report)")
+                }
+                _ => eprintln!("{label}: finished in {secs:.0} s"),
+            }
+            let _ = tx.send((j, secs, r));
+        });
+    }
 }
 
 /// Each planned row's variables before any calibration: the lookups and the series row's columns.
