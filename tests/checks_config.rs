@@ -8,7 +8,7 @@
 //!   is known;
 //! * the quick-tier baseline notices a moved value and a missing check.
 
-use meadow::validate::{self, baseline, Options, RunFailure, Tier};
+use meadow::validate::{self, baseline, Options, RunContext, RunFailure, Tier};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -273,6 +273,7 @@ fn opts<'a>(tmp: &Path, runner: validate::Runner<'a>) -> Options<'a> {
         reads_back: false,
         rows: Default::default(),
         reuse: None,
+        display: None,
     }
 }
 
@@ -311,7 +312,7 @@ tolerance = { quick = { rel = 1e-9 } }
 source = "closed form"
 "#,
     );
-    let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: usize| {
+    let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: &RunContext| {
         if name == "bad" {
             return Err(RunFailure("the solver stopped".into()));
         }
@@ -374,7 +375,7 @@ tolerance = { quick = { min = "{smallest}" } }
 source = "data/t.csv"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| {
+    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| {
         write_sines(toml, out, &table_height);
         Ok(())
     };
@@ -429,7 +430,7 @@ tolerance = { quick = { rel = 1e-12 } }
 source = "data/t.csv"
 "#;
     let dir = folder(tmp.path(), checks);
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| {
+    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| {
         write_sines(toml, out, &table_height);
         Ok(())
     };

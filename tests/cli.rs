@@ -207,3 +207,59 @@ fn replay_says_it_reads_the_runs_back() {
     );
     assert!(tmp.path().join("SUMMARY.md").is_file());
 }
+
+/// `meadow validate` names each run it makes by case and plan position, and (its stderr not a
+/// terminal, as in a log) writes the run's simulated time, throughput and ETA at every tenth of
+/// its duration: nine lines per run between "started" and "finished".
+#[test]
+fn validate_names_each_run_and_logs_its_progress() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/slurm_root");
+    let out = meadow()
+        .args([
+            "validate",
+            "--tier",
+            "quick",
+            "--case",
+            "tiny_flume",
+            "--jobs",
+            "1",
+        ])
+        .arg("--root")
+        .arg(&root)
+        .arg("--out")
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{said}");
+    for (k, run) in ["cal", "order2", "main"].iter().enumerate() {
+        let label = format!("tiny_flume/{run}");
+        let start = said
+            .find(&format!("{label}: started (run {} of 3, ", k + 1))
+            .unwrap_or_else(|| panic!("no start line for {label}: {said}"));
+        let end = said
+            .find(&format!("{label}: finished in "))
+            .unwrap_or_else(|| panic!("no end line for {label}: {said}"));
+        let lines: Vec<&str> = said[start..end]
+            .lines()
+            .filter(|l| l.starts_with(&format!("{label}: t = ")))
+            .collect();
+        assert_eq!(lines.len(), 9, "{label}: {lines:?}");
+        for (i, l) in lines.iter().enumerate() {
+            let t: f64 = l[format!("{label}: t = ").len()..]
+                .split(' ')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap();
+            let tenth = 0.6 * (i + 1) as f64;
+            assert!(
+                (tenth..tenth + 0.6).contains(&t)
+                    && l.contains(" of 6.0 s, ")
+                    && l.contains("ETA "),
+                "{l}"
+            );
+        }
+    }
+}

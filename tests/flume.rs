@@ -409,6 +409,7 @@ fn resume_equals_uninterrupted_run() {
         checkpoint_every: Some(0.36),
         quiet: true,
         resume: false,
+        ..Default::default()
     };
     let s = run_case(&case, dir.path(), &opts).unwrap();
     assert_eq!(s.mass_error, 0.0);
@@ -419,7 +420,7 @@ fn resume_equals_uninterrupted_run() {
         threads: 1,
         resume: true,
         checkpoint_every: None,
-        ..opts
+        ..opts.clone()
     };
     run_case(&case, dir.path(), &resumed).unwrap();
     let again = std::fs::read(dir.path().join("gauges.csv")).unwrap();
@@ -443,6 +444,7 @@ fn resume_with_absorption_equals_uninterrupted_run() {
         checkpoint_every: Some(0.36),
         quiet: true,
         resume: false,
+        ..Default::default()
     };
     run_case(&case, dir.path(), &opts).unwrap();
     let full = std::fs::read(dir.path().join("gauges.csv")).unwrap();
@@ -450,7 +452,7 @@ fn resume_with_absorption_equals_uninterrupted_run() {
         threads: 1,
         resume: true,
         checkpoint_every: None,
-        ..opts
+        ..opts.clone()
     };
     run_case(&case, dir.path(), &resumed).unwrap();
     let again = std::fs::read(dir.path().join("gauges.csv")).unwrap();
@@ -463,7 +465,7 @@ fn resume_with_absorption_equals_uninterrupted_run() {
         dir2.path(),
         &RunOptions {
             checkpoint_every: None,
-            ..opts
+            ..opts.clone()
         },
     )
     .unwrap();

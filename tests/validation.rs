@@ -9,7 +9,7 @@
 //! 3. the quick tier of every case through the solver (`quick_tier_of_every_case_passes`): fails
 //!    when any check fails or a value moves from `validation/baseline_quick.json`.
 
-use meadow::validate::{self, assemble, Options, RunFailure, Tier};
+use meadow::validate::{self, assemble, Options, RunContext, RunFailure, Tier};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -127,6 +127,7 @@ fn opts<'a>(tmp: &Path, tier: Tier, runner: validate::Runner<'a>) -> Options<'a>
         reads_back: false,
         rows: Default::default(),
         reuse: None,
+        display: None,
     }
 }
 
@@ -170,10 +171,11 @@ tolerance = { quick = { rel = 1e-12 } }
 source = "1/f"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
+            Ok(())
+        };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     for c in &r.checks {
         assert!(c.pass, "{c:?}");
@@ -205,19 +207,20 @@ tolerance = { quick = { rel = 1e-9 } }
 source = "(0.005 - 0.003)/0.004"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|_, x, t| {
-            let a2 = if x < 2.2 {
-                0.004
-            } else if x > 5.0 {
-                0.005
-            } else {
-                0.003
-            };
-            0.05 * (PI * t).cos() + a2 * (2.0 * PI * t + 1.0).cos()
-        });
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, x, t| {
+                let a2 = if x < 2.2 {
+                    0.004
+                } else if x > 5.0 {
+                    0.005
+                } else {
+                    0.003
+                };
+                0.05 * (PI * t).cos() + a2 * (2.0 * PI * t + 1.0).cos()
+            });
+            Ok(())
+        };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     // gauge a: 0.004; gauges a and c: 0.004 and 0.005 -> spread 0.001/0.0045
     assert!(r.checks[0].pass, "{:?}", r.checks[0]);
@@ -252,13 +255,14 @@ tolerance = { quick = { rel = 0.05 } }
 source = "closed form"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|_, x, t| {
-            let a1 = if x > 5.0 { 0.048 } else { 0.05 };
-            a1 * (PI * t).cos() + 0.02 * (2.0 * PI * t).cos()
-        });
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, x, t| {
+                let a1 = if x > 5.0 { 0.048 } else { 0.05 };
+                a1 * (PI * t).cos() + 0.02 * (2.0 * PI * t).cos()
+            });
+            Ok(())
+        };
     let o = opts(tmp.path(), Tier::Quick, &runner);
     let r = validate::run_case_dir(&dir, &o).unwrap();
     assert!(r.passed(), "{:?}", r.checks);
@@ -373,13 +377,14 @@ source = "Stokes a2 of the target height"
             0.005
         }
     };
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|_, x, t| {
-            let a = a1(x);
-            a * (PI * t).cos() + stokes_a2(a, 2.0, 0.5) * (2.0 * PI * t).cos()
-        });
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, x, t| {
+                let a = a1(x);
+                a * (PI * t).cos() + stokes_a2(a, 2.0, 0.5) * (2.0 * PI * t).cos()
+            });
+            Ok(())
+        };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     assert_eq!(r.checks.len(), 4);
     for c in &r.checks {
@@ -413,10 +418,11 @@ tolerance = { quick = { rel = 0.002 } }
 source = "small-wave limit of the stream-function wave"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|_, _, t| 0.005 * (PI * t).cos());
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, _, t| 0.005 * (PI * t).cos());
+            Ok(())
+        };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     let c = &r.checks[0];
     assert!(c.pass, "{c:?}");
@@ -504,20 +510,21 @@ source = "closed form 2a"
     );
     let stale = std::sync::atomic::AtomicBool::new(true);
     let calls = std::sync::atomic::AtomicUsize::new(0);
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-        write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
-        let mut summary = summary_of(toml);
-        if stale.load(std::sync::atomic::Ordering::SeqCst) {
-            summary.vegetation[0].cd *= 1.04;
-        }
-        std::fs::write(
-            out.join("summary.json"),
-            serde_json::to_string(&summary).unwrap(),
-        )
-        .unwrap();
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
+            let mut summary = summary_of(toml);
+            if stale.load(std::sync::atomic::Ordering::SeqCst) {
+                summary.vegetation[0].cd *= 1.04;
+            }
+            std::fs::write(
+                out.join("summary.json"),
+                serde_json::to_string(&summary).unwrap(),
+            )
+            .unwrap();
+            Ok(())
+        };
     let mut o = opts(tmp.path(), Tier::Quick, &runner);
     validate::run_case_dir(&dir, &o).unwrap();
     o.reuse = Some(tmp.path().join("reports"));
@@ -560,14 +567,18 @@ source = "synthetic: a_R/a_I = 0.3"
 "#,
     );
     let k = meadow::theory::dispersion::Dispersion::from_period(2.0, 0.5).k;
-    let runner =
-        move |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-            write_gauges(toml, out, &|_, x, t| {
-                let w = PI;
-                0.05 * (w * t - k * x).cos() + 0.015 * (w * t + k * x + 0.7).cos()
-            });
-            Ok(())
-        };
+    let runner = move |toml: &str,
+                       _: &str,
+                       _: &Path,
+                       out: &Path,
+                       _: &RunContext|
+          -> Result<(), RunFailure> {
+        write_gauges(toml, out, &|_, x, t| {
+            let w = PI;
+            0.05 * (w * t - k * x).cos() + 0.015 * (w * t + k * x + 0.7).cos()
+        });
+        Ok(())
+    };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     assert!(r.checks[0].pass, "{:?}", r.checks[0]);
 }
@@ -602,22 +613,23 @@ tolerance = { quick = { rel = 1e-9 } }
 source = "1 - 1/(1 + 0.25*4)"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|case, x, t| {
-            let numerical = 1.0 - 0.02 * x; // the same loss in both runs
-            let veg = if case
-                .get("vegetation")
-                .and_then(|v| v.as_array())
-                .is_some_and(|a| !a.is_empty())
-            {
-                1.0 / (1.0 + 0.25 * (x - 2.0))
-            } else {
-                1.0
-            };
-            0.05 * numerical * veg * (2.0 * PI * 0.5 * t).cos()
-        });
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|case, x, t| {
+                let numerical = 1.0 - 0.02 * x; // the same loss in both runs
+                let veg = if case
+                    .get("vegetation")
+                    .and_then(|v| v.as_array())
+                    .is_some_and(|a| !a.is_empty())
+                {
+                    1.0 / (1.0 + 0.25 * (x - 2.0))
+                } else {
+                    1.0
+                };
+                0.05 * numerical * veg * (2.0 * PI * 0.5 * t).cos()
+            });
+            Ok(())
+        };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     for c in &r.checks {
         assert!(c.pass, "{c:?}");
@@ -694,13 +706,14 @@ tolerance = { quick = { rel = 1e-9 } }
 source = "every row is off by a factor 2 from twice the target"
 "#,
     );
-    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-        write_gauges(toml, out, &|case, _, t| {
-            let hs = number(case, "wavemaker", "hs");
-            0.4 * hs * (2.0 * PI * 0.5 * t).cos()
-        });
-        Ok(())
-    };
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|case, _, t| {
+                let hs = number(case, "wavemaker", "hs");
+                0.4 * hs * (2.0 * PI * 0.5 * t).cos()
+            });
+            Ok(())
+        };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     assert_eq!(r.checks.len(), 3, "{:?}", r.checks);
     for c in &r.checks {
@@ -767,7 +780,7 @@ fn runs_are_scheduled_across_slots_after_their_calibrations() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = series_case(tmp.path(), "");
     let events: Mutex<Vec<(String, bool, Instant)>> = Mutex::new(Vec::new());
-    let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: usize| {
+    let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: &RunContext| {
         events
             .lock()
             .unwrap()
@@ -1012,6 +1025,7 @@ fn quick_tier_of_every_case_passes() {
         reads_back: false,
         rows: Default::default(),
         reuse: None,
+        display: None,
     };
     let mut failed = Vec::new();
     let mut reports = Vec::new();
@@ -1100,7 +1114,7 @@ source = "closed form 2a"
     write_case(&dir, CASE, &checks("0.1"));
     let calls = std::sync::Mutex::new(Vec::<String>::new());
     let runner =
-        |toml: &str, run: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
+        |toml: &str, run: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
             calls.lock().unwrap().push(run.to_string());
             write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
             if run != "changed" {
@@ -1275,28 +1289,32 @@ source = "synthetic: bound wave only"
         }
         0.5 * (lo + hi)
     };
-    let runner =
-        move |toml: &str, name: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
-            let free = name.starts_with("free");
-            let t: Vec<f64> = (0..=4000).map(|i| i as f64 / 20.0).collect();
-            let bound: Vec<Vec<f64>> = [3.0, 5.0, 7.0]
-                .iter()
-                .map(|&x| validate::long_wave::target_series(&parsed(toml), x, 0.333, &t).unwrap())
-                .collect();
-            write_gauges(toml, out, &|_, x, tt| {
-                let i = (tt * 20.0).round() as usize;
-                let g = ((x - 3.0) / 2.0).round() as usize;
-                let mut v = bound[g][i];
-                if free {
-                    for (f, a, phi) in [(0.1, 0.002, 0.7), (0.25, 0.001, -2.0)] {
-                        let (w, k) = (2.0 * PI * f, k_of(f));
-                        v += a * (w * tt - k * x).cos() + 0.8 * a * (w * tt + k * x + phi).cos();
-                    }
+    let runner = move |toml: &str,
+                       name: &str,
+                       _: &Path,
+                       out: &Path,
+                       _: &RunContext|
+          -> Result<(), RunFailure> {
+        let free = name.starts_with("free");
+        let t: Vec<f64> = (0..=4000).map(|i| i as f64 / 20.0).collect();
+        let bound: Vec<Vec<f64>> = [3.0, 5.0, 7.0]
+            .iter()
+            .map(|&x| validate::long_wave::target_series(&parsed(toml), x, 0.333, &t).unwrap())
+            .collect();
+        write_gauges(toml, out, &|_, x, tt| {
+            let i = (tt * 20.0).round() as usize;
+            let g = ((x - 3.0) / 2.0).round() as usize;
+            let mut v = bound[g][i];
+            if free {
+                for (f, a, phi) in [(0.1, 0.002, 0.7), (0.25, 0.001, -2.0)] {
+                    let (w, k) = (2.0 * PI * f, k_of(f));
+                    v += a * (w * tt - k * x).cos() + 0.8 * a * (w * tt + k * x + phi).cos();
                 }
-                v
-            });
-            Ok(())
-        };
+            }
+            v
+        });
+        Ok(())
+    };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
     for c in &r.checks {
         assert!(c.pass, "{c:?}");
@@ -1357,7 +1375,7 @@ source = "synthetic: bound wave only"
 "#,
     );
     let runner =
-        |toml: &str, name: &str, _: &Path, out: &Path, _: usize| -> Result<(), RunFailure> {
+        |toml: &str, name: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
             let amp = if name.starts_with("free") { 0.002 } else { 0.0 };
             let t: Vec<f64> = (0..=4000).map(|i| i as f64 / 20.0).collect();
             let b = validate::long_wave::target_series(&parsed(toml), 4.0, 0.333, &t).unwrap();

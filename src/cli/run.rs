@@ -86,6 +86,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         checkpoint_every: args.checkpoint_every,
         quiet: args.quiet,
         resume,
+        bar: None,
+        // Without a terminal (a log), a line at every tenth of the duration.
+        label: (!args.quiet).then(|| case.name.clone()),
     };
     let s = run_case(&case, &out, &opts)?;
     if !args.quiet {

@@ -5,7 +5,7 @@
 //! `--update-baseline` (quick tier) the values are written to `validation/baseline_quick.json`;
 //! without it a quick-tier run says which values moved from that baseline. `--plan DIR`,
 //! `--task` and `--collect DIR` hand the runs to a cluster instead ([`validate::cluster`]).
-use crate::validate::{self, baseline, CaseConfig, CaseReport, RunFailure, Tier};
+use crate::validate::{self, baseline, CaseConfig, CaseReport, RunContext, RunFailure, Tier};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -232,11 +232,11 @@ fn run_cases(
         .map(|n| n.get())
         .unwrap_or(1);
     let from = args.replay.clone().unwrap_or_default();
-    let replay = move |_: &str, run: &str, base: &Path, out: &Path, _: usize| {
+    let replay = move |_: &str, run: &str, base: &Path, out: &Path, _: &RunContext| {
         replay_runner(&from, base, run, out)
     };
     let plan = args.collect.clone().unwrap_or_default();
-    let collect = move |text: &str, run: &str, base: &Path, _: &Path, _: usize| {
+    let collect = move |text: &str, run: &str, base: &Path, _: &Path, _: &RunContext| {
         validate::cluster::collected(&plan, base, run, text)
     };
     let runner: validate::Runner = if args.replay.is_some() {
@@ -255,6 +255,11 @@ fn run_cases(
         reads_back: args.replay.is_some() || args.collect.is_some(),
         rows,
         reuse: args.reuse.clone().or_else(|| args.collect.clone()),
+        // A line per running run (its simulated time, throughput and ETA), on a terminal.
+        display: (args.replay.is_none()
+            && args.collect.is_none()
+            && std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .then(indicatif::MultiProgress::new),
     };
     let mut reports = Vec::new();
     for r in validate::run_all(configs, &opts, args.jobs) {
@@ -325,9 +330,10 @@ fn plan_step(
             rounds: 0,
         },
     };
-    let never = |_: &str, run: &str, _: &Path, _: &Path, _: usize| -> Result<(), RunFailure> {
-        Err(RunFailure(format!("--plan runs nothing ({run})")))
-    };
+    let never =
+        |_: &str, run: &str, _: &Path, _: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            Err(RunFailure(format!("--plan runs nothing ({run})")))
+        };
     let opts = validate::Options {
         tier,
         repo_root,
@@ -337,6 +343,7 @@ fn plan_step(
         reads_back: false,
         rows,
         reuse: Some(dir.clone()),
+        display: None,
     };
     let mut ready = Vec::new();
     let (mut finished, mut waiting, mut failed) = (0, 0, 0);

@@ -42,7 +42,7 @@ use std::path::Path;
 use std::time::Instant;
 
 /// How to run a case.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Worker threads of the rayon pool (≥ 1).
     pub threads: usize,
@@ -54,6 +54,13 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Continue from `out_dir/checkpoint.bin` instead of starting afresh.
     pub resume: bool,
+    /// Drive this bar (a line of the caller's `indicatif::MultiProgress`, e.g. `meadow
+    /// validate`'s) instead of a bar of the run's own; the caller draws or hides it.
+    pub bar: Option<indicatif::ProgressBar>,
+    /// Name the run by this label in progress lines: when no bar is drawn (stderr is not a
+    /// terminal, or the caller's bar is hidden), a line `label: t = … of … s, …, ETA …` is
+    /// written to stderr at every tenth of the duration — for logs of long runs.
+    pub label: Option<String>,
 }
 
 impl Default for RunOptions {
@@ -64,6 +71,8 @@ impl Default for RunOptions {
             checkpoint_every: None,
             quiet: false,
             resume: false,
+            bar: None,
+            label: None,
         }
     }
 }
@@ -206,7 +215,7 @@ fn run_in_pool(case: &Case, out_dir: &Path, opts: &RunOptions) -> Result<RunSumm
     } else {
         Driver::start(case, out_dir, opts, &sim, absorber)?
     };
-    let progress = Progress::new(opts, case.run.duration);
+    let progress = Progress::new(opts, case.run.duration, &sim);
     let start = Instant::now();
     let steps0 = sim.clock.step;
     let result = driver.steps(&mut sim, &progress);
@@ -243,46 +252,106 @@ fn run_in_pool(case: &Case, out_dir: &Path, opts: &RunOptions) -> Result<RunSumm
     Ok(summary)
 }
 
-/// The progress bar (hidden unless asked for and stderr is a terminal).
+/// A run's progress: a bar with the simulated time, the throughput and the ETA — the caller's
+/// ([`RunOptions::bar`]) or the run's own (only if asked for and stderr is a terminal) — and,
+/// when no bar is drawn and the run has a label, a line at every tenth of the duration.
 struct Progress {
     bar: indicatif::ProgressBar,
     show: bool,
+    /// The label of the lines, when they are written.
+    lines: Option<String>,
+    duration: f64,
+    /// Simulated time and step at the start of this session.
+    t0: f64,
+    step0: u64,
+    /// The next tenth of the duration at which a line is due.
+    next_tenth: std::cell::Cell<u32>,
     start: Instant,
+    particles: usize,
+}
+
+/// The bar's style: simulated time, throughput, ETA (`{prefix}` holds a caller's label).
+pub fn bar_style() -> indicatif::ProgressStyle {
+    indicatif::ProgressStyle::with_template("{prefix}{bar:32} {msg} ETA {eta}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
 }
 
 impl Progress {
-    fn new(opts: &RunOptions, duration: f64) -> Self {
-        let show =
+    fn new(opts: &RunOptions, duration: f64, sim: &Simulation) -> Self {
+        let own =
             opts.progress && !opts.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
-        let bar = if show {
-            let b = indicatif::ProgressBar::new((duration * 1000.0).round() as u64);
-            b.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} t = {msg} ETA {eta}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            b
-        } else {
-            indicatif::ProgressBar::hidden()
+        let bar = match (&opts.bar, own) {
+            (Some(b), _) => b.clone(),
+            (None, true) => indicatif::ProgressBar::new(0),
+            (None, false) => indicatif::ProgressBar::hidden(),
         };
+        let show = !bar.is_hidden();
+        if show {
+            bar.set_style(bar_style());
+            bar.set_length((duration * 1000.0).round() as u64);
+            bar.set_position((sim.clock.t * 1000.0) as u64);
+            bar.reset_eta();
+        }
+        let (t0, tenth) = (
+            sim.clock.t,
+            (10.0 * sim.clock.t / duration.max(1e-12)) as u32,
+        );
         Self {
             bar,
             show,
+            lines: if show { None } else { opts.label.clone() },
+            duration,
+            t0,
+            step0: sim.clock.step,
+            next_tenth: std::cell::Cell::new(tenth + 1),
             start: Instant::now(),
+            particles: sim.len(),
         }
     }
 
-    /// Show the simulated time and the steps per second since `steps0`.
-    fn update(&self, sim: &Simulation, steps0: u64) {
-        if !self.show {
+    /// Show the simulated time, the throughput since the start of this session and the ETA.
+    fn update(&self, sim: &Simulation) {
+        if !self.show && self.lines.is_none() {
             return;
         }
         let el = self.start.elapsed().as_secs_f64().max(1e-9);
-        self.bar.set_position((sim.clock.t * 1000.0) as u64);
-        self.bar.set_message(format!(
-            "{:.3} s, {:.0} steps/s",
-            sim.clock.t,
-            (sim.clock.step - steps0) as f64 / el
-        ));
+        let rate = (sim.clock.step - self.step0) as f64 * self.particles as f64 / el;
+        if self.show {
+            self.bar.set_position((sim.clock.t * 1000.0) as u64);
+            self.bar.set_message(format!(
+                "t = {:.2} of {:.1} s, {:.2} M particle-steps/s,",
+                sim.clock.t,
+                self.duration,
+                rate / 1e6
+            ));
+            return;
+        }
+        let tenth = self.next_tenth.get();
+        if let Some(label) = self.lines.as_deref().filter(|_| tenth < 10) {
+            if sim.clock.t >= self.duration * f64::from(tenth) / 10.0 {
+                self.next_tenth
+                    .set((10.0 * sim.clock.t / self.duration) as u32 + 1);
+                let done = (sim.clock.t - self.t0).max(1e-12);
+                let eta = el / done * (self.duration - sim.clock.t).max(0.0);
+                eprintln!(
+                    "{label}: t = {:.1} of {:.1} s, {:.2} M particle-steps/s, ETA {}",
+                    sim.clock.t,
+                    self.duration,
+                    rate / 1e6,
+                    minutes_seconds(eta)
+                );
+            }
+        }
+    }
+}
+
+/// `seconds` as `1 h 02 min`, `4 min 05 s` or `12 s`.
+pub fn minutes_seconds(seconds: f64) -> String {
+    let s = seconds.max(0.0).round() as u64;
+    match (s / 3600, s % 3600 / 60, s % 60) {
+        (0, 0, s) => format!("{s} s"),
+        (0, m, s) => format!("{m} min {s:02} s"),
+        (h, m, _) => format!("{h} h {m:02} min"),
     }
 }
 
@@ -362,7 +431,6 @@ impl<'a> Driver<'a> {
     fn steps(&mut self, sim: &mut Simulation, progress: &Progress) -> Result<(), RunError> {
         let duration = self.case.run.duration;
         let eps = 1e-9 * self.case.output.gauge_interval;
-        let steps0 = sim.clock.step;
         loop {
             let finished = sim.clock.t >= duration - eps;
             let dt = if finished {
@@ -383,7 +451,7 @@ impl<'a> Driver<'a> {
                 .write_due(self.case, self.dir, sim.clock.t, &sim.p, &sim.par)?;
             add_since(&mut self.seconds.snapshots, t0);
             self.checkpoint(sim, eps)?;
-            progress.update(sim, steps0);
+            progress.update(sim);
         }
     }
 
@@ -492,5 +560,18 @@ fn piston_stopped(sim: &Simulation, cause: String) -> RunError {
         x: p.x[i],
         z: p.z[i],
         cause,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::minutes_seconds;
+
+    #[test]
+    fn durations_read_as_hours_minutes_seconds() {
+        assert_eq!(minutes_seconds(12.4), "12 s");
+        assert_eq!(minutes_seconds(245.0), "4 min 05 s");
+        assert_eq!(minutes_seconds(3725.0), "1 h 02 min");
+        assert_eq!(minutes_seconds(-3.0), "0 s");
     }
 }

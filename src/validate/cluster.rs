@@ -18,7 +18,7 @@
 //! * `--collect DIR --out REPORTS` evaluates like `--reuse DIR` with a runner that makes nothing
 //!   ([`collected`]): a run not finished in DIR is a failed check saying so.
 
-use super::{solver_runner, RunFailure};
+use super::{solver_runner, RunContext, RunFailure};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -165,7 +165,12 @@ pub fn run_task(
     let text = std::fs::read_to_string(&p)
         .map_err(|e| anyhow::anyhow!("option --task: cannot read {}: {e}", p.display()))?;
     clear_outputs(run_dir)?;
-    let r = solver_runner(&text, &run, &case_dir, run_dir, threads);
+    let cx = RunContext {
+        threads,
+        label: format!("{case}/{run}"),
+        bar: None,
+    };
+    let r = solver_runner(&text, &run, &case_dir, run_dir, &cx);
     if let Err(f) = &r {
         let failed = Failed {
             case_toml: text,

@@ -139,6 +139,7 @@ pub fn run_case_in(
             slots,
             case_index,
             case_name: &cfg.name,
+            runs: schedule.jobs.len(),
             case_dir: &cfg.dir,
             opts,
             tx,
@@ -200,6 +201,8 @@ struct Launcher<'a> {
     slots: &'a Slots,
     case_index: usize,
     case_name: &'a str,
+    /// The number of this case's runs in its plan.
+    runs: usize,
     case_dir: &'a Path,
     opts: &'a Options<'a>,
     tx: Sender<Finished>,
@@ -332,21 +335,38 @@ impl<'a> Launcher<'a> {
         let (tx, opts, case_dir) = (self.tx.clone(), self.opts, self.case_dir);
         let (slots, key) = (self.slots, (self.case_index, j));
         let label = format!("{}/{name}", self.case_name);
+        let of = format!("run {} of {}", j + 1, self.runs);
         scope.spawn(move || {
             let _slot = slots.acquire(key);
             if !opts.reads_back {
-                eprintln!("{label}: started ({} thread(s))", opts.threads);
+                opts.say(&format!(
+                    "{label}: started ({of}, {} thread(s))",
+                    opts.threads
+                ));
             }
+            let bar = opts.display.as_ref().filter(|_| !opts.reads_back).map(|m| {
+                let b = m.add(indicatif::ProgressBar::new(1).with_style(crate::run::bar_style()));
+                b.set_prefix(format!("{label:<32} "));
+                b.set_message("setting up");
+                b
+            });
+            let cx = super::RunContext {
+                threads: opts.threads,
+                label: label.clone(),
+                bar: bar.clone(),
+            };
             let t0 = std::time::Instant::now();
-            let r = (opts.runner)(&text, &name, case_dir, &dir, opts.threads);
+            let r = (opts.runner)(&text, &name, case_dir, &dir, &cx);
             let secs = t0.elapsed().as_secs_f64();
-            match (&r, opts.reads_back) {
-                (Ok(()), true) => eprintln!("{label}: read back"),
-                (Err(_), true) => {
-                    eprintln!("{label}: could not be read back (see the report)")
-                }
-                _ => eprintln!("{label}: finished in {secs:.0} s"),
+            if let (Some(m), Some(b)) = (&opts.display, &bar) {
+                b.finish_and_clear();
+                m.remove(b);
             }
+            opts.say(&match (&r, opts.reads_back) {
+                (Ok(()), true) => format!("{label}: read back"),
+                (Err(_), true) => format!("{label}: could not be read back (see the report)"),
+                _ => format!("{label}: finished in {}", crate::run::minutes_seconds(secs)),
+            });
             let _ = tx.send((j, secs, r));
         });
     }
@@ -548,11 +568,11 @@ impl<'a> Execution<'a> {
         if let Some(from) = earlier {
             reuse::copy_run(&from, &run_dir)
                 .map_err(|e| anyhow::anyhow!("--reuse {}: {e}", from.display()))?;
-            eprintln!(
+            self.opts.say(&format!(
                 "{}/{rn}: reused the finished run in {}",
                 self.cfg.name,
                 from.display()
-            );
+            ));
             self.load(j, &rn, &run_dir, &text);
             return Ok(Prepared::Settled);
         }
@@ -692,7 +712,8 @@ impl<'a> Execution<'a> {
         if let Err(e) =
             figures::case_figures(&ctx, cfg, self.plan.tier, &instances, rows, &self.out_root)
         {
-            eprintln!("validate {}: figures: {e}", cfg.name);
+            self.opts
+                .say(&format!("validate {}: figures: {e}", cfg.name));
         }
         CaseReport {
             name: cfg.name.clone(),

@@ -62,10 +62,34 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone)]
 pub struct RunFailure(pub String);
 
-/// Runs one assembled case: `(case_toml_text, run_name, base_dir, out_dir, threads)`; must write
+/// Runs one assembled case: `(case_toml_text, run_name, base_dir, out_dir, context)`; must write
 /// `out_dir/gauges.csv` (and should write `summary.json`).
 pub type Runner<'a> =
-    &'a (dyn Fn(&str, &str, &Path, &Path, usize) -> Result<(), RunFailure> + Sync);
+    &'a (dyn Fn(&str, &str, &Path, &Path, &RunContext) -> Result<(), RunFailure> + Sync);
+
+/// What a [`Runner`] is given besides the case: its threads and how to show its progress.
+#[derive(Debug, Clone)]
+pub struct RunContext {
+    /// Solver threads of the run.
+    pub threads: usize,
+    /// `case/run`, naming the run in progress lines.
+    pub label: String,
+    /// The run's line in `meadow validate`'s progress display (`None`: none is drawn; the
+    /// solver then writes a line at every tenth of the duration, see
+    /// [`crate::run::RunOptions::label`]).
+    pub bar: Option<indicatif::ProgressBar>,
+}
+
+impl RunContext {
+    /// A context with `threads` and no progress display.
+    pub fn threads(threads: usize) -> Self {
+        Self {
+            threads,
+            label: String::new(),
+            bar: None,
+        }
+    }
+}
 
 /// The production runner: the SPH solver ([`crate::run::run_case`]) on the validated case.
 pub fn solver_runner(
@@ -73,15 +97,17 @@ pub fn solver_runner(
     name: &str,
     base: &Path,
     out: &Path,
-    threads: usize,
+    cx: &RunContext,
 ) -> Result<(), RunFailure> {
     let case = record::validated_case(toml, base, name).map_err(RunFailure)?;
     let opts = crate::run::RunOptions {
-        threads,
+        threads: cx.threads,
         progress: false,
         checkpoint_every: None,
         quiet: true,
         resume: false,
+        bar: cx.bar.clone(),
+        label: (!cx.label.is_empty()).then(|| cx.label.clone()),
     };
     crate::run::run_case(&case, out, &opts)
         .map(|_| ())
@@ -196,6 +222,19 @@ pub struct Options<'a> {
     pub rows: BTreeMap<String, Vec<String>>,
     /// `--reuse DIR`: take finished identical runs from there ([`reuse`]).
     pub reuse: Option<PathBuf>,
+    /// Where the runs' progress is drawn (one line per running run, with its ETA); `None`: no
+    /// bars, and the progress lines go to stderr as they are.
+    pub display: Option<indicatif::MultiProgress>,
+}
+
+impl Options<'_> {
+    /// Write a progress line above the bars (or to stderr when there are none).
+    pub fn say(&self, line: &str) {
+        match &self.display {
+            Some(m) => m.suspend(|| eprintln!("{line}")),
+            None => eprintln!("{line}"),
+        }
+    }
 }
 
 /// Load and run one case folder.
