@@ -309,9 +309,14 @@ impl Progress {
         }
     }
 
-    /// Show the simulated time, the throughput since the start of this session and the ETA.
+    /// Show the simulated time, the throughput since the start of this session and the ETA:
+    /// on the bar at every step, as a line when the next tenth of the duration is reached.
     fn update(&self, sim: &Simulation) {
-        if !self.show && self.lines.is_none() {
+        let tenth = self.next_tenth.get();
+        let line_due = self.lines.is_some()
+            && tenth < 10
+            && sim.clock.t >= self.duration * f64::from(tenth) / 10.0;
+        if !self.show && !line_due {
             return;
         }
         let el = self.start.elapsed().as_secs_f64().max(1e-9);
@@ -324,23 +329,18 @@ impl Progress {
                 self.duration,
                 rate / 1e6
             ));
-            return;
-        }
-        let tenth = self.next_tenth.get();
-        if let Some(label) = self.lines.as_deref().filter(|_| tenth < 10) {
-            if sim.clock.t >= self.duration * f64::from(tenth) / 10.0 {
-                self.next_tenth
-                    .set((10.0 * sim.clock.t / self.duration) as u32 + 1);
-                let done = (sim.clock.t - self.t0).max(1e-12);
-                let eta = el / done * (self.duration - sim.clock.t).max(0.0);
-                eprintln!(
-                    "{label}: t = {:.1} of {:.1} s, {:.2} M particle-steps/s, ETA {}",
-                    sim.clock.t,
-                    self.duration,
-                    rate / 1e6,
-                    minutes_seconds(eta)
-                );
-            }
+        } else if let Some(label) = &self.lines {
+            self.next_tenth
+                .set((10.0 * sim.clock.t / self.duration) as u32 + 1);
+            let done = (sim.clock.t - self.t0).max(1e-12);
+            let eta = el / done * (self.duration - sim.clock.t).max(0.0);
+            eprintln!(
+                "{label}: t = {:.1} of {:.1} s, {:.2} M particle-steps/s, ETA {}",
+                sim.clock.t,
+                self.duration,
+                rate / 1e6,
+                minutes_seconds(eta)
+            );
         }
     }
 }

@@ -80,17 +80,6 @@ pub struct RunContext {
     pub bar: Option<indicatif::ProgressBar>,
 }
 
-impl RunContext {
-    /// A context with `threads` and no progress display.
-    pub fn threads(threads: usize) -> Self {
-        Self {
-            threads,
-            label: String::new(),
-            bar: None,
-        }
-    }
-}
-
 /// The production runner: the SPH solver ([`crate::run::run_case`]) on the validated case.
 pub fn solver_runner(
     toml: &str,
