@@ -372,6 +372,41 @@ fn one_and_two_threads_are_bitwise_equal() {
     assert_eq!(a, b);
 }
 
+/// The stage timers (`meadow bench --stages`) change no result: 150 steps timed on 2 threads
+/// equal 150 untimed steps on 1 thread bit for bit; and the stages' times, each non-negative,
+/// add up to no more than the wall time around the steps, with the force pass and the sort
+/// among them.
+#[test]
+fn stage_timers_change_no_result_and_fit_in_the_wall_time() {
+    let case = small_wave_case(1.0);
+    let run = |n: usize, timed: bool| {
+        pool(n).install(|| {
+            let mut sim = meadow::run::simulation_for(&case).unwrap();
+            sim.time_stages(timed);
+            let start = std::time::Instant::now();
+            for _ in 0..150 {
+                sim.step().unwrap();
+            }
+            (
+                sim.p.clone(),
+                sim.stage_times(),
+                start.elapsed().as_secs_f64(),
+            )
+        })
+    };
+    let (plain, none, _) = run(1, false);
+    let (timed, times, wall) = run(2, true);
+    assert_eq!(plain, timed);
+    assert!(none.is_none());
+    let t = times.expect("timers on");
+    assert!(t.named().iter().all(|(_, s)| *s >= 0.0), "{t:?}");
+    assert!(t.total() <= wall, "stages {} s > wall {wall} s", t.total());
+    assert!(
+        t.fluid_forces > 0.0 && t.sort > 0.0 && t.update > 0.0,
+        "{t:?}"
+    );
+}
+
 /// With particle shifting on (`numerics.shifting = 2`) 1 and 2 threads still give bitwise the
 /// same state after 300 steps, the particles moved (the shift is not a no-op: the state differs
 /// from the unshifted run's) and the mass is unchanged (shifting moves particles, nothing else).

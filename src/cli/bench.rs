@@ -5,6 +5,7 @@
 //! numerics `validation/regular_generation` runs (mDBC free-slip walls, coefh 2.0, coefsound 10).
 use crate::case::Case;
 use crate::run::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
+use crate::sph::integrator::StageTimes;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -32,6 +33,12 @@ pub struct Args {
     /// threads`).
     #[arg(long)]
     pub json: bool,
+    /// Also time each stage of the step (sort, wall states, pressures, fluid forces, updates, …)
+    /// and print where the wall time went, as DualSPHysics' `-svtimers` does; with `--json` as
+    /// `stages` (seconds per stage). The timers read the clock around each stage and change no
+    /// result.
+    #[arg(long)]
+    pub stages: bool,
 }
 
 /// The benchmark cases.
@@ -90,16 +97,20 @@ pub struct BenchResult {
     pub particle_steps_per_second: f64,
     /// Threads.
     pub threads: usize,
+    /// Wall seconds per stage (with `--stages`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stages: Option<StageTimes>,
 }
 
 /// Run the `preset` case at `dp` for `duration` simulated seconds (or `max_steps`) on
-/// `threads`.
+/// `threads` (`stages`: with the stage timers on).
 pub fn measure(
     preset: Preset,
     dp: f64,
     threads: usize,
     duration: f64,
     max_steps: Option<u64>,
+    stages: bool,
 ) -> anyhow::Result<BenchResult> {
     if !(dp.is_finite() && (0.002..=0.05).contains(&dp)) {
         anyhow::bail!("option --dp = {dp}: must lie in [0.002, 0.05] m");
@@ -117,6 +128,7 @@ pub fn measure(
         .build()?;
     pool.install(|| {
         let mut sim = simulation_for(&case)?;
+        sim.time_stages(stages);
         let start = Instant::now();
         while sim.clock.t < duration && max_steps.is_none_or(|m| sim.clock.step < m) {
             sim.step().map_err(crate::run::RunError::from)?;
@@ -131,6 +143,7 @@ pub fn measure(
             wall_seconds: wall,
             particle_steps_per_second: sim.len() as f64 * sim.clock.step as f64 / wall,
             threads,
+            stages: sim.stage_times(),
         })
     })
 }
@@ -138,7 +151,14 @@ pub fn measure(
 /// Run `meadow bench`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let dp = args.dp.unwrap_or(args.preset.default_dp());
-    let r = measure(args.preset, dp, args.threads, args.duration, args.max_steps)?;
+    let r = measure(
+        args.preset,
+        dp,
+        args.threads,
+        args.duration,
+        args.max_steps,
+        args.stages,
+    )?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -146,6 +166,31 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "bench {} dp = {}: {} particles, {} steps, {:.3} s simulated, {:.2} s wall, {:.3e} particle-steps/s on {} threads",
             r.preset.name(), dp, r.particles, r.steps, r.simulated_seconds, r.wall_seconds, r.particle_steps_per_second, r.threads
         );
+        if let Some(st) = &r.stages {
+            print!("{}", stage_table(st, r.wall_seconds, r.steps));
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The stage times as a table: seconds, share of the wall time, microseconds per step; the
+/// remainder (gauges none here: the loop, the clock reads) as `other`.
+pub fn stage_table(st: &StageTimes, wall: f64, steps: u64) -> String {
+    let per_step = |t: f64| 1e6 * t / steps.max(1) as f64;
+    let mut out = format!(
+        "{:<14} {:>9} {:>7} {:>10}\n",
+        "stage", "wall [s]", "share", "µs/step"
+    );
+    let mut row = |name: &str, t: f64| {
+        out += &format!(
+            "{name:<14} {t:>9.3} {:>6.1}% {:>10.1}\n",
+            100.0 * t / wall,
+            per_step(t)
+        );
+    };
+    for (name, t) in st.named() {
+        row(name, t);
+    }
+    row("other", (wall - st.total()).max(0.0));
+    out
 }

@@ -213,6 +213,91 @@ pub struct Blowup {
     pub cause: String,
 }
 
+/// The stages of a step that [`StageTimes`] times.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The counting sort by cell and the permutation of the arrays.
+    Sort,
+    /// The mDBC wall states (ghost-node interpolation) or the DBC wall velocities.
+    Walls,
+    /// The EOS pressures and inverse densities.
+    Pressures,
+    /// The CCSPH correction tensors and Antuono's density gradients.
+    Tensors,
+    /// The fluid particles' gather pass.
+    FluidForces,
+    /// The DBC wall particles' density rates and the added mass.
+    WallRates,
+    /// The time step (a serial reduction).
+    TimeStep,
+    /// The predictor, kick (damping, vegetation), drift and piston updates.
+    Update,
+    /// The stop conditions.
+    Check,
+}
+
+/// Wall-clock seconds spent in each stage of the steps since the timers were switched on
+/// ([`Simulation::time_stages`]), the counterpart of DualSPHysics' `-svtimers` report. For
+/// profiling only: the timers read the clock around each stage and change no result.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    /// [`Stage::Sort`] \[s\].
+    pub sort: f64,
+    /// [`Stage::Walls`] \[s\].
+    pub walls: f64,
+    /// [`Stage::Pressures`] \[s\].
+    pub pressures: f64,
+    /// [`Stage::Tensors`] \[s\].
+    pub tensors: f64,
+    /// [`Stage::FluidForces`] \[s\].
+    pub fluid_forces: f64,
+    /// [`Stage::WallRates`] \[s\].
+    pub wall_rates: f64,
+    /// [`Stage::TimeStep`] \[s\].
+    pub time_step: f64,
+    /// [`Stage::Update`] \[s\].
+    pub update: f64,
+    /// [`Stage::Check`] \[s\].
+    pub check: f64,
+}
+
+impl StageTimes {
+    /// The entry of `stage`.
+    fn slot(&mut self, stage: Stage) -> &mut f64 {
+        match stage {
+            Stage::Sort => &mut self.sort,
+            Stage::Walls => &mut self.walls,
+            Stage::Pressures => &mut self.pressures,
+            Stage::Tensors => &mut self.tensors,
+            Stage::FluidForces => &mut self.fluid_forces,
+            Stage::WallRates => &mut self.wall_rates,
+            Stage::TimeStep => &mut self.time_step,
+            Stage::Update => &mut self.update,
+            Stage::Check => &mut self.check,
+        }
+    }
+
+    /// The stages with their names, in step order.
+    pub fn named(&self) -> [(&'static str, f64); 9] {
+        [
+            ("sort", self.sort),
+            ("walls", self.walls),
+            ("pressures", self.pressures),
+            ("tensors", self.tensors),
+            ("fluid forces", self.fluid_forces),
+            ("wall rates", self.wall_rates),
+            ("time step", self.time_step),
+            ("update", self.update),
+            ("check", self.check),
+        ]
+    }
+
+    /// The sum over the stages \[s\].
+    pub fn total(&self) -> f64 {
+        self.named().iter().map(|(_, t)| t).sum()
+    }
+}
+
 /// A running simulation: particles, constants, grid and scratch.
 pub struct Simulation {
     /// Particle arrays.
@@ -261,10 +346,12 @@ pub struct Simulation {
     // Scratch.
     key: Vec<u32>,
     perm: Vec<u32>,
-    sf: Vec<f64>,
+    sf: Vec<Vec<f64>>,
     su: Vec<u32>,
     s8: Vec<u8>,
     dt_pending: f64,
+    // Stage timers (None: not timed).
+    timers: Option<StageTimes>,
 }
 
 impl Simulation {
@@ -335,6 +422,7 @@ impl Simulation {
             su: Vec::new(),
             s8: Vec::new(),
             dt_pending: 0.0,
+            timers: None,
         };
         sim.sort(true);
         sim.cells_current = true;
@@ -359,6 +447,31 @@ impl Simulation {
     /// Whether there are no particles.
     pub fn is_empty(&self) -> bool {
         self.p.is_empty()
+    }
+
+    /// Switch the stage timers on (from zero) or off.
+    pub fn time_stages(&mut self, on: bool) {
+        self.timers = on.then(StageTimes::default);
+    }
+
+    /// The stage times since [`Simulation::time_stages`] switched them on.
+    pub fn stage_times(&self) -> Option<StageTimes> {
+        self.timers
+    }
+
+    /// Run `f` as `stage`, timed when the timers are on.
+    #[inline]
+    fn timed<R>(&mut self, stage: Stage, f: impl FnOnce(&mut Self) -> R) -> R {
+        if self.timers.is_none() {
+            return f(self);
+        }
+        let start = std::time::Instant::now();
+        let r = f(self);
+        let dt = start.elapsed().as_secs_f64();
+        if let Some(t) = &mut self.timers {
+            *t.slot(stage) += dt;
+        }
+        r
     }
 
     /// A read-only view of the state for gauges ([`super::gauges`]). The cell list must be that
@@ -409,23 +522,41 @@ impl Simulation {
             let identity = self.perm.iter().enumerate().all(|(i, &p)| p as usize == i);
             if !identity {
                 let perm = &self.perm;
-                let (sf, su, s8) = (&mut self.sf, &mut self.su, &mut self.s8);
-                let mut pf = |v: &mut [f64]| permute_range(&mut v[lo..hi], perm, sf);
-                pf(&mut self.p.x);
-                pf(&mut self.p.z);
-                pf(&mut self.p.u);
-                pf(&mut self.p.w);
-                pf(&mut self.p.rho);
-                pf(&mut self.p.xrest);
-                pf(&mut self.p.gdx);
-                pf(&mut self.p.gdz);
+                let p = &mut self.p;
+                let mut columns: Vec<&mut [f64]> = vec![
+                    &mut p.x[lo..hi],
+                    &mut p.z[lo..hi],
+                    &mut p.u[lo..hi],
+                    &mut p.w[lo..hi],
+                    &mut p.rho[lo..hi],
+                    &mut p.xrest[lo..hi],
+                    &mut p.gdx[lo..hi],
+                    &mut p.gdz[lo..hi],
+                ];
                 if with_pre {
-                    pf(&mut self.u0);
-                    pf(&mut self.w0);
-                    pf(&mut self.rho0);
+                    columns.push(&mut self.u0[lo..hi]);
+                    columns.push(&mut self.w0[lo..hi]);
+                    columns.push(&mut self.rho0[lo..hi]);
                 }
-                permute_range(&mut self.p.id[lo..hi], perm, su);
-                permute_range(&mut self.p.kind[lo..hi], perm, s8);
+                if self.sf.len() < columns.len() {
+                    self.sf.resize_with(columns.len(), Vec::new);
+                }
+                let (su, s8) = (&mut self.su, &mut self.s8);
+                let (id, kind) = (&mut p.id[lo..hi], &mut p.kind[lo..hi]);
+                // Each array is permuted on its own (a copy: the same bits on any number of
+                // threads), the arrays in parallel.
+                rayon::join(
+                    || {
+                        columns
+                            .into_par_iter()
+                            .zip(self.sf.par_iter_mut())
+                            .for_each(|(v, scratch)| permute_range(v, perm, scratch));
+                    },
+                    || {
+                        permute_range(id, perm, su);
+                        permute_range(kind, perm, s8);
+                    },
+                );
             }
             if group == 0 {
                 self.start_b = start;
@@ -435,43 +566,45 @@ impl Simulation {
         }
     }
 
-    /// Pressure (EOS) and inverse density of every particle.
+    /// Pressure (EOS) and inverse density of every particle (element-wise, in parallel).
     fn pressures(&mut self) {
         let eos = self.par.eos;
-        for ((p, ir), &r) in self
-            .pres
-            .iter_mut()
-            .zip(self.inv_rho.iter_mut())
-            .zip(&self.p.rho)
-        {
-            *p = eos.pressure(r);
-            *ir = 1.0 / r;
-        }
+        (&mut self.pres[..], &mut self.inv_rho[..], &self.p.rho[..])
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .for_each(|(p, ir, &r)| {
+                *p = eos.pressure(r);
+                *ir = 1.0 / r;
+            });
     }
 
     /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary, DBC), after the stages
     /// they read (mDBC wall states, pressures, CCSPH tensors, Antuono's gradients).
     fn forces(&mut self) {
-        self.walls();
-        self.pressures();
-        if self.par.ccsph {
-            self.correction_tensors();
-        }
-        if self.par.antuono {
-            self.density_gradients();
-        }
+        self.timed(Stage::Walls, Self::walls);
+        self.timed(Stage::Pressures, Self::pressures);
+        self.timed(Stage::Tensors, |s| {
+            if s.par.ccsph {
+                s.correction_tensors();
+            }
+            if s.par.antuono {
+                s.density_gradients();
+            }
+        });
         let (nb, n) = (self.p.nb, self.p.len());
         let mut fout = std::mem::take(&mut self.fout);
         fout.resize(n - nb, FluidOut::default());
-        self.fluid_forces(&mut fout);
+        self.timed(Stage::FluidForces, |s| s.fluid_forces(&mut fout));
         self.fout = fout;
-        if self.par.boundary == BoundaryModel::Dbc {
-            let mut bdrho = std::mem::take(&mut self.bdrho);
-            bdrho.resize(nb, 0.0);
-            self.wall_density_rates(&mut bdrho);
-            self.bdrho = bdrho;
-        }
-        self.added_mass();
+        self.timed(Stage::WallRates, |s| {
+            if s.par.boundary == BoundaryModel::Dbc {
+                let mut bdrho = std::mem::take(&mut s.bdrho);
+                bdrho.resize(nb, 0.0);
+                s.wall_density_rates(&mut bdrho);
+                s.bdrho = bdrho;
+            }
+            s.added_mass();
+        });
     }
 
     /// The per-particle fields the gathers read.
@@ -742,15 +875,26 @@ impl Simulation {
     fn time_step(&self) -> f64 {
         let h = self.par.h;
         let nb = self.p.nb;
-        let mut fmax: f64 = 0.0;
-        let mut visc: f64 = 0.0;
-        let mut v2max: f64 = 0.0;
-        for (i, o) in self.fout.iter().enumerate() {
-            fmax = fmax.max(o.ax * o.ax + o.az * o.az);
-            visc = visc.max(o.visc);
-            let (u, w) = (self.p.u[nb + i], self.p.w[nb + i]);
-            v2max = v2max.max(u * u + w * w);
-        }
+        // Maxima over chunks, then over the chunks' maxima: `max` is exact and ignores NaN
+        // either way, so the result does not depend on the split.
+        let (fmax, visc, v2max) = self
+            .fout
+            .par_chunks(MIN_LEN)
+            .zip(self.p.u[nb..].par_chunks(MIN_LEN))
+            .zip(self.p.w[nb..].par_chunks(MIN_LEN))
+            .map(|((o, u), w)| {
+                let (mut fmax, mut visc, mut v2max): (f64, f64, f64) = (0.0, 0.0, 0.0);
+                for ((o, &u), &w) in o.iter().zip(u).zip(w) {
+                    fmax = fmax.max(o.ax * o.ax + o.az * o.az);
+                    visc = visc.max(o.visc);
+                    v2max = v2max.max(u * u + w * w);
+                }
+                (fmax, visc, v2max)
+            })
+            .reduce(
+                || (0.0, 0.0, 0.0),
+                |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.max(b.2)),
+            );
         let dt_f = if fmax > 0.0 {
             (h / fmax.sqrt()).sqrt()
         } else {
@@ -764,10 +908,10 @@ impl Simulation {
     /// Stage 1–3 of a step: sort, forces at `t^n`, and the time step. The particle arrays then
     /// hold state `n`, sorted, so gauges may be evaluated on them. Returns `dt`.
     pub fn prepare(&mut self) -> f64 {
-        self.sort(false);
+        self.timed(Stage::Sort, |s| s.sort(false));
         self.cells_current = true;
         self.forces();
-        self.dt_pending = self.time_step();
+        self.dt_pending = self.timed(Stage::TimeStep, |s| s.time_step());
         self.dt_pending
     }
 
@@ -821,25 +965,29 @@ impl Simulation {
     pub fn advance(&mut self) -> Result<(), Blowup> {
         let dt = self.dt_pending;
         let half = 0.5 * dt;
-        self.predict(half);
         let t = self.clock.t;
-        self.piston(t + half);
+        self.timed(Stage::Update, |s| {
+            s.predict(half);
+            s.piston(t + half);
+        });
         // Forces at n+½ (the cell list is rebuilt on the moved particles).
-        self.sort(true);
+        self.timed(Stage::Sort, |s| s.sort(true));
         self.forces();
-        self.kick(dt);
-        self.drift(dt);
-        if let Some(c) = &mut self.piston_correction {
-            c.offset += c.du * dt;
-            c.t_n = t + dt;
-            c.du = 0.0;
-        }
-        self.piston(t + dt);
+        self.timed(Stage::Update, |s| {
+            s.kick(dt);
+            s.drift(dt);
+            if let Some(c) = &mut s.piston_correction {
+                c.offset += c.du * dt;
+                c.t_n = t + dt;
+                c.du = 0.0;
+            }
+            s.piston(t + dt);
+        });
         self.clock.t = t + dt;
         self.clock.dt = dt;
         self.clock.step += 1;
         self.cells_current = false;
-        self.check()
+        self.timed(Stage::Check, |s| s.check())
     }
 
     /// Stage 4, the predictor over `half` = dt/2 (module doc), keeping the pre-step velocities
@@ -848,16 +996,22 @@ impl Simulation {
     fn predict(&mut self, half: f64) {
         let nb = self.p.nb;
         let rho_ref = self.par.eos.rho0;
-        self.u0.clone_from(&self.p.u);
-        self.w0.clone_from(&self.p.w);
-        self.rho0.clone_from(&self.p.rho);
+        let n = self.p.len();
+        self.u0.resize(n, 0.0);
+        self.w0.resize(n, 0.0);
+        self.rho0.resize(n, 0.0);
         let p = &mut self.p;
+        self.u0[..nb].copy_from_slice(&p.u[..nb]);
+        self.w0[..nb].copy_from_slice(&p.w[..nb]);
+        self.rho0[..nb].copy_from_slice(&p.rho[..nb]);
         let (xs, zs) = (&mut p.x[nb..], &mut p.z[nb..]);
         let (us, ws, rs) = (&mut p.u[nb..], &mut p.w[nb..], &mut p.rho[nb..]);
-        (xs, zs, us, ws, rs, &self.fout[..])
+        let (u0, w0, r0) = (&mut self.u0[nb..], &mut self.w0[nb..], &mut self.rho0[nb..]);
+        ((xs, zs, us, ws, rs, &self.fout[..]), (u0, w0, r0))
             .into_par_iter()
             .with_min_len(MIN_LEN)
-            .for_each(|(x, z, u, w, r, o)| {
+            .for_each(|((x, z, u, w, r, o), (u0, w0, r0))| {
+                (*u0, *w0, *r0) = (*u, *w, *r);
                 *x += half * *u;
                 *z += half * *w;
                 *u += half * o.ax;
@@ -936,33 +1090,56 @@ impl Simulation {
         let (lo, hi) = self.par.rho_bounds;
         let p = &self.p;
         let g = &self.grid;
-        let found = (0..p.len())
+        let bad = |i: usize| -> Option<String> {
+            let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
+            if !(x.is_finite()
+                && z.is_finite()
+                && p.u[i].is_finite()
+                && p.w[i].is_finite()
+                && r.is_finite())
+            {
+                Some("NaN or infinite value".to_string())
+            } else if !g.contains(x, z) {
+                Some(format!(
+                    "left the domain [{:.4}, {:.4}] × [{:.4}, {:.4}] m",
+                    g.x0,
+                    g.x1(),
+                    g.z0,
+                    g.z1()
+                ))
+            } else if r < lo || r > hi {
+                Some(format!("density {r:.3} kg/m³ outside [{lo}, {hi}]"))
+            } else {
+                None
+            }
+        };
+        // A branch-free test over chunks first (the common case: nothing wrong); then the first
+        // offending particle in index order, with its cause.
+        let (x1, z1) = (g.x1(), g.z1());
+        let any = (0..p.len())
             .into_par_iter()
             .with_min_len(MIN_LEN)
-            .find_map_first(|i| {
-                let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
-                let cause = if !(x.is_finite()
-                    && z.is_finite()
-                    && p.u[i].is_finite()
-                    && p.w[i].is_finite()
-                    && r.is_finite())
-                {
-                    Some("NaN or infinite value".to_string())
-                } else if !g.contains(x, z) {
-                    Some(format!(
-                        "left the domain [{:.4}, {:.4}] × [{:.4}, {:.4}] m",
-                        g.x0,
-                        g.x1(),
-                        g.z0,
-                        g.z1()
-                    ))
-                } else if r < lo || r > hi {
-                    Some(format!("density {r:.3} kg/m³ outside [{lo}, {hi}]"))
-                } else {
-                    None
-                };
-                cause.map(|c| (i, c))
-            });
+            .fold(
+                || false,
+                |acc, i| {
+                    let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
+                    let ok = (x >= g.x0)
+                        & (x < x1)
+                        & (z >= g.z0)
+                        & (z < z1)
+                        & (r >= lo)
+                        & (r <= hi)
+                        & p.u[i].is_finite()
+                        & p.w[i].is_finite();
+                    acc | !ok
+                },
+            )
+            .reduce(|| false, |a, b| a | b);
+        let found = if any {
+            (0..p.len()).find_map(|i| bad(i).map(|c| (i, c)))
+        } else {
+            None
+        };
         match found {
             None => Ok(()),
             Some((i, cause)) => Err(Blowup {

@@ -10,7 +10,11 @@
 //! (tens of kB) instead of three full rows of the flume (hundreds of kB at dp = 0.01 m), so the
 //! gather stays in cache. Boundary and fluid particles are two groups, each sorted and indexed
 //! separately, so that the fluid stays one contiguous block.
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+
+/// Particles per parallel task of the cell keys.
+const KEY_CHUNK: usize = 2048;
 
 /// A uniform grid of square cells covering the domain.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -112,7 +116,15 @@ pub fn sort_by_cell(
     let n = x.len();
     let nc = grid.cells();
     key.clear();
-    key.extend(x.iter().zip(z).map(|(&x, &z)| grid.cell(x, z) as u32));
+    key.resize(n, 0);
+    // The keys in parallel (each depends only on its own particle).
+    key.par_chunks_mut(KEY_CHUNK)
+        .zip(x.par_chunks(KEY_CHUNK).zip(z.par_chunks(KEY_CHUNK)))
+        .for_each(|(k, (x, z))| {
+            for ((k, &x), &z) in k.iter_mut().zip(x).zip(z) {
+                *k = grid.cell(x, z) as u32;
+            }
+        });
     start.clear();
     start.resize(nc + 1, 0);
     for &k in key.iter() {
