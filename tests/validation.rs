@@ -312,6 +312,72 @@ source = "closed form"
     }
 }
 
+/// A case whose checks read the second harmonic (`harmonic2`, `harmonic2_spread`) draws a₂ along
+/// the flume, not a height: the drawn points are the 2f amplitudes of the records (0.02 m up to
+/// 5 m, 0.012 m beyond) and the mean-a₂ check's value is their mean.
+#[test]
+fn heights_figure_of_second_harmonic_checks_draws_a2() {
+    use meadow::validate::figures::{self, Measure};
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("a2");
+    write_case(
+        &dir,
+        CASE,
+        r#"
+[gauge_sets]
+all = ["a", "c"]
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "harmonic2", run = "r", mean_over = "all" }
+reference = { value = 0.016 }
+tolerance = { quick = { rel = 0.05 } }
+source = "closed form"
+[[checks]]
+quantity = { kind = "harmonic2_spread", run = "r", gauges = "all" }
+tolerance = { quick = { max = 1.0 } }
+source = "closed form"
+"#,
+    );
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, x, t| {
+                let a2 = if x > 5.0 { 0.012 } else { 0.02 };
+                0.05 * (PI * t).cos() + a2 * (2.0 * PI * t).cos()
+            });
+            Ok(())
+        };
+    let o = opts(tmp.path(), Tier::Quick, &runner);
+    let r = validate::run_case_dir(&dir, &o).unwrap();
+    assert!(r.passed(), "{:?}", r.checks);
+    let cfg = validate::load(&dir, tmp.path()).unwrap();
+    for c in &cfg.checks {
+        assert_eq!(Measure::of(&c.quantity), Some(Measure::A2));
+    }
+    let run = validate::record::RunResult::load_dir(&tmp.path().join("reports/a2/r")).unwrap();
+    let runs = std::collections::BTreeMap::from([("r".to_string(), run)]);
+    let planned = std::collections::BTreeSet::from(["r".to_string()]);
+    let ctx = validate::evaluate::Ctx {
+        runs: &runs,
+        planned: &planned,
+        analysis: &cfg.tier(Tier::Quick).analysis,
+    };
+    let groups = [(String::new(), vec!["r".to_string()])];
+    let h = figures::heights_panels(&ctx, Measure::A2, &groups, &Default::default(), &[]);
+    let drawn = &h.panels[0].runs[0].curve;
+    let at = |x: f64| drawn.y[drawn.x.iter().position(|&v| v == x).unwrap()];
+    assert!(
+        (at(2.0) - 0.02).abs() < 1e-6 && (at(6.0) - 0.012).abs() < 1e-6,
+        "{drawn:?}"
+    );
+    let mean = r.checks[0].value.unwrap();
+    assert!((mean - 0.5 * (at(2.0) + at(6.0))).abs() < 1e-12, "{mean}");
+    assert!(tmp
+        .path()
+        .join("reports/a2/heights_along_flume.png")
+        .is_file());
+}
+
 /// Stokes' second-order bound harmonic `a₂ = (k a₁²/4) cosh kh (2 + cosh 2kh)/sinh³ kh` (Dean &
 /// Dalrymple 1991), k by Newton on ω² = gk tanh kh — written out here, not the crate's.
 fn stokes_a2(a1: f64, period: f64, h: f64) -> f64 {

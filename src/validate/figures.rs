@@ -3,8 +3,8 @@
 //! `spectra.png` (the Welch spectra of the checks' window and segments, the band of the spectral
 //! checks shaded, the wavemaker's target density); per case `heights_along_flume.png` in the
 //! height measure most of its checks read at gauges (first harmonic, Hm0 over the band, Hrms or
-//! H1/3 over the window; `heights_along_flume_<measure>.png` for each further one; Hrms when no
-//! check reads a height), one panel per series row, with the reference of every check at one
+//! H1/3 over the window, or the second harmonic's amplitude a₂; `heights_along_flume_<measure>.png`
+//! for each further one; Hrms when no check reads a height), one panel per series row, with the reference of every check at one
 //! gauge and the interval its tolerance allows; and `decay_<run>.png` for every `decay_beta`
 //! check (the fitted points, the fit and the closed-form reference).
 //! `predicted_vs_reference.png` is drawn with the summary ([`super::report`]).
@@ -143,6 +143,9 @@ pub enum Measure {
     Hrms,
     /// Zero-down-crossing H1/3.
     H13,
+    /// Second-harmonic amplitude a₂ of a regular wave (not a height, but read at the gauges
+    /// like one: the bound or beating 2f wave along the flume).
+    A2,
 }
 
 impl Measure {
@@ -153,6 +156,7 @@ impl Measure {
             Quantity::Hm0 { .. } => Measure::Hm0,
             Quantity::Hrms { .. } => Measure::Hrms,
             Quantity::H13 { .. } => Measure::H13,
+            Quantity::Harmonic2 { .. } | Quantity::Harmonic2Spread { .. } => Measure::A2,
             Quantity::DecayBeta { height, .. } | Quantity::Attenuation { height, .. } => {
                 match height {
                     super::quantity::Height::Hrms => Measure::Hrms,
@@ -170,6 +174,7 @@ impl Measure {
             Measure::Hm0 => ctx.hm0(r, gauge),
             Measure::Hrms => ctx.hrms(r, gauge),
             Measure::H13 => ctx.h13(r, gauge),
+            Measure::A2 => ctx.harmonic(r, gauge, 2),
         }
     }
 
@@ -180,6 +185,7 @@ impl Measure {
             Measure::Hm0 => "Hm0 over the band [m]",
             Measure::Hrms => "zero-down-crossing Hrms [m]",
             Measure::H13 => "zero-down-crossing H1/3 [m]",
+            Measure::A2 => "second-harmonic amplitude a2 [m]",
         }
     }
 
@@ -190,6 +196,7 @@ impl Measure {
             Measure::Hm0 => "hm0",
             Measure::Hrms => "hrms",
             Measure::H13 => "h13",
+            Measure::A2 => "a2",
         }
     }
 }
