@@ -273,6 +273,7 @@ fn opts<'a>(tmp: &Path, runner: validate::Runner<'a>) -> Options<'a> {
         reads_back: false,
         rows: Default::default(),
         reuse: None,
+        resume: false,
         display: None,
     }
 }

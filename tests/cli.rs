@@ -208,6 +208,99 @@ fn replay_says_it_reads_the_runs_back() {
     assert!(tmp.path().join("SUMMARY.md").is_file());
 }
 
+/// An interrupted `meadow validate` continues with `--resume`: each run writes a checkpoint at
+/// every tenth of its duration; killed during its first run and given the same command with
+/// `--resume`, it says that run resumed from its checkpoint, and every run's `gauges.csv` is
+/// byte for byte that of an uninterrupted validation; no checkpoint is left behind. Without
+/// `--resume` a checkpoint found there is removed and the run starts afresh.
+#[test]
+fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/slurm_root");
+    let tmp = tempfile::tempdir().unwrap();
+    let validate = |out: &std::path::Path| {
+        let mut c = meadow();
+        c.args([
+            "validate",
+            "--tier",
+            "quick",
+            "--case",
+            "tiny_flume",
+            "--jobs",
+            "1",
+        ])
+        .arg("--root")
+        .arg(&root)
+        .arg("--out")
+        .arg(out);
+        c
+    };
+    let (whole, cut, fresh) = (
+        tmp.path().join("whole"),
+        tmp.path().join("cut"),
+        tmp.path().join("fresh"),
+    );
+    let o = validate(&whole).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let interrupt = |out: &std::path::Path| {
+        let mut child = validate(out)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let ck = out.join("tiny_flume/cal/checkpoint.bin");
+        let t0 = std::time::Instant::now();
+        while !ck.is_file() {
+            assert!(t0.elapsed().as_secs() < 120, "no checkpoint written");
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "ended before a checkpoint"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+        assert!(ck.is_file(), "the killed run left its checkpoint");
+    };
+    interrupt(&cut);
+    let o = validate(&cut).arg("--resume").output().unwrap();
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("tiny_flume/cal: resumed from its checkpoint (run 1 of 3"),
+        "{said}"
+    );
+    assert!(
+        said.contains("tiny_flume/order2: started (run 2 of 3"),
+        "{said}"
+    );
+    interrupt(&fresh);
+    let o = validate(&fresh).output().unwrap();
+    let said_fresh = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{said_fresh}");
+    assert!(
+        said_fresh.contains("tiny_flume/cal: started (run 1 of 3"),
+        "{said_fresh}"
+    );
+    for run in ["cal", "order2", "main"] {
+        let read = |d: &std::path::Path| {
+            std::fs::read(d.join("tiny_flume").join(run).join("gauges.csv")).unwrap()
+        };
+        assert!(read(&whole) == read(&cut), "{run}: resumed gauges differ");
+        assert!(
+            read(&whole) == read(&fresh),
+            "{run}: restarted gauges differ"
+        );
+        for d in [&whole, &cut, &fresh] {
+            assert!(
+                !d.join("tiny_flume")
+                    .join(run)
+                    .join("checkpoint.bin")
+                    .exists(),
+                "{run}"
+            );
+        }
+    }
+}
+
 /// `meadow validate` names each run it makes by case and plan position, and (its stderr not a
 /// terminal, as in a log) writes the run's simulated time, throughput and ETA at every tenth of
 /// its duration: nine lines per run between "started" and "finished".

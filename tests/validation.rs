@@ -127,6 +127,7 @@ fn opts<'a>(tmp: &Path, tier: Tier, runner: validate::Runner<'a>) -> Options<'a>
         reads_back: false,
         rows: Default::default(),
         reuse: None,
+        resume: false,
         display: None,
     }
 }
@@ -933,6 +934,7 @@ fn cli_rejects_bad_tier_and_case() {
         out: std::env::temp_dir().join("meadow-validate-cli-test"),
         replay: None,
         reuse: None,
+        resume: false,
         update_baseline: false,
         plan: None,
         collect: None,
@@ -1091,6 +1093,7 @@ fn quick_tier_of_every_case_passes() {
         reads_back: false,
         rows: Default::default(),
         reuse: None,
+        resume: false,
         display: None,
     };
     let mut failed = Vec::new();

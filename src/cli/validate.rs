@@ -46,6 +46,14 @@ pub struct Args {
     /// change to the solver, run without it.
     #[arg(long)]
     pub reuse: Option<PathBuf>,
+    /// Continue the runs an interrupted invocation left in `--out` from their last checkpoint
+    /// (every run writes `checkpoint.bin` at each tenth of its duration and removes it when it
+    /// ends): a run whose folder holds a checkpoint, its `gauges.csv` and exactly the `case.toml`
+    /// this invocation assembles resumes there, bit for bit as if never stopped; the others run
+    /// from the start. Give the same command as before with `--resume` added. As with `--reuse`,
+    /// the solver's version is not compared: after a change to the solver, run without it.
+    #[arg(long, conflicts_with_all = ["replay", "collect"])]
+    pub resume: bool,
     /// Write the values of this quick-tier run to `<root>/baseline_quick.json` (the regression
     /// baseline `cargo test` compares with), keeping the other cases' entries. Commit the file
     /// with the change that moved the values and say why in the commit message.
@@ -255,6 +263,7 @@ fn run_cases(
         reads_back: args.replay.is_some() || args.collect.is_some(),
         rows,
         reuse: args.reuse.clone().or_else(|| args.collect.clone()),
+        resume: args.resume,
         // A line per running run (its simulated time, throughput and ETA), on a terminal.
         display: (args.replay.is_none()
             && args.collect.is_none()
@@ -343,6 +352,7 @@ fn plan_step(
         reads_back: false,
         rows,
         reuse: Some(dir.clone()),
+        resume: false,
         display: None,
     };
     let mut ready = Vec::new();

@@ -164,11 +164,28 @@ pub fn run_task(
     let p = run_dir.join("case.toml");
     let text = std::fs::read_to_string(&p)
         .map_err(|e| anyhow::anyhow!("option --task: cannot read {}: {e}", p.display()))?;
-    clear_outputs(run_dir)?;
+    // A task that was stopped (e.g. requeued by Slurm) continues from its checkpoint, if it
+    // left one with its gauges; otherwise it starts afresh.
+    let checkpoint = run_dir.join(super::CHECKPOINT_FILE);
+    let resume = checkpoint.is_file() && run_dir.join("gauges.csv").is_file();
+    if resume {
+        for f in ["summary.json", FAILED_FILE] {
+            match std::fs::remove_file(run_dir.join(f)) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e.into()),
+                _ => {}
+            }
+        }
+    } else {
+        clear_outputs(run_dir)?;
+        if checkpoint.is_file() {
+            std::fs::remove_file(&checkpoint)?;
+        }
+    }
     let cx = RunContext {
         threads,
         label: format!("{case}/{run}"),
         bar: None,
+        resume,
     };
     let r = solver_runner(&text, &run, &case_dir, run_dir, &cx);
     if let Err(f) = &r {

@@ -106,6 +106,8 @@ enum Prepared {
         text: String,
         name: String,
         dir: PathBuf,
+        /// Continue from the checkpoint in `dir` (`--resume`).
+        resume: bool,
     },
 }
 
@@ -278,9 +280,14 @@ impl<'a> Schedule<'a> {
                 ex.calibrate(j, job, &mut self.row_vars[job.row_index])?;
                 self.state[j] = JobState::Done;
             }
-            Prepared::Run { text, name, dir } => {
+            Prepared::Run {
+                text,
+                name,
+                dir,
+                resume,
+            } => {
                 self.state[j] = JobState::Running;
-                launcher.spawn(scope, j, text.clone(), name.clone(), dir.clone());
+                launcher.spawn(scope, j, text.clone(), name.clone(), dir.clone(), resume);
                 self.pending.insert(j, (text, dir, name));
             }
         }
@@ -320,8 +327,9 @@ impl<'a> Schedule<'a> {
 }
 
 impl<'a> Launcher<'a> {
-    /// Run job `j` (`text` as run `name` into `dir`) on a thread of `scope` once it has a slot,
-    /// print its progress lines and send its outcome.
+    /// Run job `j` (`text` as run `name` into `dir`, from its checkpoint with `resume`) on a
+    /// thread of `scope` once it has a slot, print its progress lines and send its outcome.
+    #[allow(clippy::too_many_arguments)]
     fn spawn<'scope, 'env>(
         &self,
         scope: &'scope Scope<'scope, 'env>,
@@ -329,6 +337,7 @@ impl<'a> Launcher<'a> {
         text: String,
         name: String,
         dir: PathBuf,
+        resume: bool,
     ) where
         'a: 'scope,
     {
@@ -339,8 +348,13 @@ impl<'a> Launcher<'a> {
         scope.spawn(move || {
             let _slot = slots.acquire(key);
             if !opts.reads_back {
+                let how = if resume {
+                    "resumed from its checkpoint"
+                } else {
+                    "started"
+                };
                 opts.say(&format!(
-                    "{label}: started ({of}, {} thread(s))",
+                    "{label}: {how} ({of}, {} thread(s))",
                     opts.threads
                 ));
             }
@@ -354,6 +368,7 @@ impl<'a> Launcher<'a> {
                 threads: opts.threads,
                 label: label.clone(),
                 bar: bar.clone(),
+                resume,
             };
             let t0 = std::time::Instant::now();
             let r = (opts.runner)(&text, &name, case_dir, &dir, &cx);
@@ -458,7 +473,9 @@ pub fn plan_case(cfg: &CaseConfig, opts: &Options) -> anyhow::Result<CasePlan> {
                 ex.calibrate(j, job, &mut row_vars[job.row_index])?;
                 state[j] = State::Settled;
             }
-            Prepared::Run { text, name, dir } => {
+            Prepared::Run {
+                text, name, dir, ..
+            } => {
                 if let Some(why) = super::cluster::failed_run(&dir, &text) {
                     ex.failures.push((j, format!("{name}: {why}")));
                     state[j] = State::Settled;
@@ -576,11 +593,22 @@ impl<'a> Execution<'a> {
             self.load(j, &rn, &run_dir, &text);
             return Ok(Prepared::Settled);
         }
+        // `--resume`: an interrupted run of exactly this text continues from its checkpoint;
+        // any other checkpoint is stale and goes.
+        let checkpoint = run_dir.join(super::CHECKPOINT_FILE);
+        let resume = self.opts.resume
+            && checkpoint.is_file()
+            && run_dir.join("gauges.csv").is_file()
+            && std::fs::read_to_string(run_dir.join("case.toml")).is_ok_and(|t| t == text);
+        if !resume && checkpoint.is_file() {
+            std::fs::remove_file(&checkpoint)?;
+        }
         std::fs::write(run_dir.join("case.toml"), &text)?;
         Ok(Prepared::Run {
             text,
             name: rn,
             dir: run_dir,
+            resume,
         })
     }
 

@@ -78,7 +78,13 @@ pub struct RunContext {
     /// solver then writes a line at every tenth of the duration, see
     /// [`crate::run::RunOptions::label`]).
     pub bar: Option<indicatif::ProgressBar>,
+    /// Continue from `out_dir/checkpoint.bin` ([`crate::run::RunOptions::resume`]).
+    pub resume: bool,
 }
+
+/// The checkpoint a run of `meadow validate` writes in its folder while it runs (and removes
+/// when it ends).
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
 /// The production runner: the SPH solver ([`crate::run::run_case`]) on the validated case.
 pub fn solver_runner(
@@ -92,15 +98,23 @@ pub fn solver_runner(
     let opts = crate::run::RunOptions {
         threads: cx.threads,
         progress: false,
-        checkpoint_every: None,
+        // A checkpoint at every tenth of the duration: an interrupted validation loses at most
+        // a tenth of each run it was making (`--resume`).
+        checkpoint_every: Some(case.run.duration / 10.0),
         quiet: true,
-        resume: false,
+        resume: cx.resume,
         bar: cx.bar.clone(),
         label: (!cx.label.is_empty()).then(|| cx.label.clone()),
     };
-    crate::run::run_case(&case, out, &opts)
-        .map(|_| ())
-        .map_err(|e| RunFailure(format!("solver: {e}")))
+    crate::run::run_case(&case, out, &opts).map_err(|e| RunFailure(format!("solver: {e}")))?;
+    // A finished run needs no checkpoint (and a report should not carry one).
+    match std::fs::remove_file(out.join(CHECKPOINT_FILE)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(RunFailure(format!(
+            "cannot remove {}: {e}",
+            out.join(CHECKPOINT_FILE).display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// The label of the failed check a failed run or calibration adds to its case's report.
@@ -211,6 +225,10 @@ pub struct Options<'a> {
     pub rows: BTreeMap<String, Vec<String>>,
     /// `--reuse DIR`: take finished identical runs from there ([`reuse`]).
     pub reuse: Option<PathBuf>,
+    /// `--resume`: continue a run from the checkpoint an interrupted run left in its folder
+    /// (with its `gauges.csv` and the same `case.toml`); otherwise a checkpoint there is removed
+    /// and the run starts afresh.
+    pub resume: bool,
     /// Where the runs' progress is drawn (one line per running run, with its ETA); `None`: no
     /// bars, and the progress lines go to stderr as they are.
     pub display: Option<indicatif::MultiProgress>,
