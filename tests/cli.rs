@@ -208,6 +208,27 @@ fn replay_says_it_reads_the_runs_back() {
     assert!(tmp.path().join("SUMMARY.md").is_file());
 }
 
+/// `meadow validate --tier quick --case tiny_flume --jobs 1` on the test root
+/// `tests/data/slurm_root`, into `out`.
+fn tiny_validate(out: &std::path::Path) -> Command {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/slurm_root");
+    let mut c = meadow();
+    c.args([
+        "validate",
+        "--tier",
+        "quick",
+        "--case",
+        "tiny_flume",
+        "--jobs",
+        "1",
+    ])
+    .arg("--root")
+    .arg(root)
+    .arg("--out")
+    .arg(out);
+    c
+}
+
 /// An interrupted `meadow validate` continues with `--resume`: each run writes a checkpoint at
 /// every tenth of its duration; killed during its first run and given the same command with
 /// `--resume`, it says that run resumed from its checkpoint, and every run's `gauges.csv` is
@@ -215,34 +236,16 @@ fn replay_says_it_reads_the_runs_back() {
 /// `--resume` a checkpoint found there is removed and the run starts afresh.
 #[test]
 fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/slurm_root");
     let tmp = tempfile::tempdir().unwrap();
-    let validate = |out: &std::path::Path| {
-        let mut c = meadow();
-        c.args([
-            "validate",
-            "--tier",
-            "quick",
-            "--case",
-            "tiny_flume",
-            "--jobs",
-            "1",
-        ])
-        .arg("--root")
-        .arg(&root)
-        .arg("--out")
-        .arg(out);
-        c
-    };
     let (whole, cut, fresh) = (
         tmp.path().join("whole"),
         tmp.path().join("cut"),
         tmp.path().join("fresh"),
     );
-    let o = validate(&whole).output().unwrap();
+    let o = tiny_validate(&whole).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let interrupt = |out: &std::path::Path| {
-        let mut child = validate(out)
+        let mut child = tiny_validate(out)
             .stderr(std::process::Stdio::null())
             .spawn()
             .unwrap();
@@ -261,7 +264,7 @@ fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
         assert!(ck.is_file(), "the killed run left its checkpoint");
     };
     interrupt(&cut);
-    let o = validate(&cut).arg("--resume").output().unwrap();
+    let o = tiny_validate(&cut).arg("--resume").output().unwrap();
     let said = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{said}");
     assert!(
@@ -273,7 +276,7 @@ fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
         "{said}"
     );
     interrupt(&fresh);
-    let o = validate(&fresh).output().unwrap();
+    let o = tiny_validate(&fresh).output().unwrap();
     let said_fresh = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{said_fresh}");
     assert!(
@@ -307,23 +310,7 @@ fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
 #[test]
 fn validate_names_each_run_and_logs_its_progress() {
     let tmp = tempfile::tempdir().unwrap();
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/slurm_root");
-    let out = meadow()
-        .args([
-            "validate",
-            "--tier",
-            "quick",
-            "--case",
-            "tiny_flume",
-            "--jobs",
-            "1",
-        ])
-        .arg("--root")
-        .arg(&root)
-        .arg("--out")
-        .arg(tmp.path())
-        .output()
-        .unwrap();
+    let out = tiny_validate(tmp.path()).output().unwrap();
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{said}");
     for (k, run) in ["cal", "order2", "main"].iter().enumerate() {

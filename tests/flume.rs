@@ -602,6 +602,51 @@ fn nan_stops_the_run_naming_particle_and_cause() {
     );
 }
 
+/// Each stop condition is caught and named, and the first offender in index order is the one
+/// reported: a particle past the grid's right edge ("left the domain"), a density above the
+/// upper bound 1.3 ρ0 and one below 0.7 ρ0 ("density … outside"), and, with several at once,
+/// the lowest index; an infinite velocity is "NaN or infinite".
+#[test]
+fn every_stop_condition_names_the_first_offender() {
+    let case = small_wave_case(0.1);
+    let mut sim = meadow::run::simulation_for(&case).unwrap();
+    sim.step().unwrap();
+    assert!(sim.check().is_ok());
+    let (a, b) = (sim.p.nb + 10, sim.p.nb + 20);
+    let (lo, hi) = sim.par.rho_bounds;
+    let stop = |sim: &meadow::sph::integrator::Simulation| sim.check().unwrap_err();
+    let past = sim.grid.x1() + 0.01;
+    let (x_a, r_b) = (sim.p.x[a], sim.p.rho[b]);
+    sim.p.x[a] = past;
+    let e = stop(&sim);
+    assert!(
+        e.particle == sim.p.id[a] && e.cause.contains("left the domain"),
+        "{e:?}"
+    );
+    sim.p.rho[b] = 1.01 * hi;
+    let e = stop(&sim);
+    assert_eq!(e.particle, sim.p.id[a], "the lower index is reported first");
+    sim.p.x[a] = x_a;
+    let e = stop(&sim);
+    assert!(
+        e.particle == sim.p.id[b] && e.cause.contains("outside"),
+        "{e:?}"
+    );
+    sim.p.rho[b] = 0.99 * lo;
+    let e = stop(&sim);
+    assert!(
+        e.particle == sim.p.id[b] && e.cause.contains("density"),
+        "{e:?}"
+    );
+    sim.p.rho[b] = r_b;
+    sim.p.u[a] = f64::INFINITY;
+    let e = stop(&sim);
+    assert!(
+        e.particle == sim.p.id[a] && e.cause.contains("infinite"),
+        "{e:?}"
+    );
+}
+
 /// Bad case values are rejected naming the field, the value and the allowed range.
 #[test]
 fn bad_case_values_name_field_value_and_range() {

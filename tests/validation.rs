@@ -229,19 +229,67 @@ source = "(0.005 - 0.003)/0.004"
     assert!((spread - 0.001 / 0.0045).abs() < 1e-9, "{spread}");
 }
 
+/// Case `name` of [`CASE`] with `checks` judged (quick tier) on one run `r` whose record at gauge
+/// x is `eta(x, t)`: the report (every check must pass; the heights figure written), the case's
+/// configuration, and the heights figure's data in each of `measures` (with those of the height
+/// references `refs` that read it), computed as `meadow validate` draws it.
+fn judged_heights(
+    tmp: &Path,
+    name: &str,
+    checks: &str,
+    eta: &(dyn Fn(f64, f64) -> f64 + Sync),
+    measures: &[meadow::validate::figures::Measure],
+    refs: &dyn Fn(&validate::CaseReport) -> Vec<meadow::validate::figures::HeightReference>,
+) -> (
+    validate::CaseReport,
+    validate::CaseConfig,
+    Vec<meadow::validate::figures::Heights>,
+) {
+    let dir = tmp.join(name);
+    write_case(&dir, CASE, checks);
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, x, t| eta(x, t));
+            Ok(())
+        };
+    let o = opts(tmp, Tier::Quick, &runner);
+    let r = validate::run_case_dir(&dir, &o).unwrap();
+    assert!(r.passed(), "{:?}", r.checks);
+    assert!(tmp
+        .join("reports")
+        .join(name)
+        .join("heights_along_flume.png")
+        .is_file());
+    let cfg = validate::load(&dir, tmp).unwrap();
+    let run =
+        validate::record::RunResult::load_dir(&tmp.join("reports").join(name).join("r")).unwrap();
+    let runs = std::collections::BTreeMap::from([("r".to_string(), run)]);
+    let planned = std::collections::BTreeSet::from(["r".to_string()]);
+    let ctx = validate::evaluate::Ctx {
+        runs: &runs,
+        planned: &planned,
+        analysis: &cfg.tier(Tier::Quick).analysis,
+    };
+    let groups = [(String::new(), vec!["r".to_string()])];
+    let refs = refs(&r);
+    let h = measures
+        .iter()
+        .map(|&m| {
+            meadow::validate::figures::heights_panels(&ctx, m, &groups, &Default::default(), &refs)
+        })
+        .collect();
+    (r, cfg, h)
+}
+
 /// The heights figure of a case whose checks read the first harmonic draws the first harmonic
 /// (not the zero-crossing Hrms, which a strong second harmonic makes differ from it by ~10 %):
 /// every drawn point at a checked gauge equals the check's value, every cross its reference, and
 /// every bar the interval its tolerance allows; the file is written.
 #[test]
 fn heights_figure_draws_what_the_checks_judged() {
-    use meadow::validate::figures::{self, Measure};
+    use meadow::validate::figures::{HeightReference, Measure};
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("h1");
-    write_case(
-        &dir,
-        CASE,
-        r#"
+    let checks = r#"
 [[runs]]
 name = "r"
 [[checks]]
@@ -254,52 +302,39 @@ quantity = { kind = "harmonic1", run = "r", at = "c" }
 reference = { value = 0.1 }
 tolerance = { quick = { rel = 0.05 } }
 source = "closed form"
-"#,
-    );
-    let runner =
-        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
-            write_gauges(toml, out, &|_, x, t| {
-                let a1 = if x > 5.0 { 0.048 } else { 0.05 };
-                a1 * (PI * t).cos() + 0.02 * (2.0 * PI * t).cos()
-            });
-            Ok(())
-        };
-    let o = opts(tmp.path(), Tier::Quick, &runner);
-    let r = validate::run_case_dir(&dir, &o).unwrap();
-    assert!(r.passed(), "{:?}", r.checks);
-    assert!(tmp
-        .path()
-        .join("reports/h1/heights_along_flume.png")
-        .is_file());
-    let cfg = validate::load(&dir, tmp.path()).unwrap();
-    let run = validate::record::RunResult::load_dir(&tmp.path().join("reports/h1/r")).unwrap();
-    let runs = std::collections::BTreeMap::from([("r".to_string(), run)]);
-    let planned = std::collections::BTreeSet::from(["r".to_string()]);
-    let ctx = validate::evaluate::Ctx {
-        runs: &runs,
-        planned: &planned,
-        analysis: &cfg.tier(Tier::Quick).analysis,
+"#;
+    let eta = |x: f64, t: f64| {
+        let a1 = if x > 5.0 { 0.048 } else { 0.05 };
+        a1 * (PI * t).cos() + 0.02 * (2.0 * PI * t).cos()
     };
-    let refs: Vec<figures::HeightReference> = ["a", "c"]
-        .iter()
-        .zip(&r.checks)
-        .map(|(g, c)| figures::HeightReference {
-            run: "r".into(),
-            measure: Measure::H1,
-            x: if *g == "a" { 2.0 } else { 6.0 },
-            value: c.reference.unwrap(),
-            allowed: c.allowed,
-        })
-        .collect();
-    let groups = [(String::new(), vec!["r".to_string()])];
-    let h = figures::heights_panels(&ctx, Measure::H1, &groups, &Default::default(), &refs);
+    let refs = |r: &validate::CaseReport| -> Vec<HeightReference> {
+        ["a", "c"]
+            .iter()
+            .zip(&r.checks)
+            .map(|(g, c)| HeightReference {
+                run: "r".into(),
+                measure: Measure::H1,
+                x: if *g == "a" { 2.0 } else { 6.0 },
+                value: c.reference.unwrap(),
+                allowed: c.allowed,
+            })
+            .collect()
+    };
+    let (r, _, figs) = judged_heights(
+        tmp.path(),
+        "h1",
+        checks,
+        &eta,
+        &[Measure::H1, Measure::Hrms],
+        &refs,
+    );
+    let (h, hr) = (&figs[0], &figs[1]);
     let drawn = &h.panels[0].runs[0];
     let at = |x: f64| drawn.curve.y[drawn.curve.x.iter().position(|&v| v == x).unwrap()];
     assert_eq!(at(2.0), r.checks[0].value.unwrap());
     assert_eq!(at(6.0), r.checks[1].value.unwrap());
     assert!((at(6.0) - 0.096).abs() < 1e-6, "{}", at(6.0));
     // the zero-crossing height of the same record differs: the figure would show another number
-    let hr = figures::heights_panels(&ctx, Measure::Hrms, &groups, &Default::default(), &[]);
     let hrms = hr.panels[0].runs[0].curve.y[0];
     assert!((hrms - at(2.0)).abs() > 0.005, "{hrms} vs {}", at(2.0));
     assert_eq!(drawn.references.len(), 2);
@@ -318,13 +353,9 @@ source = "closed form"
 /// 5 m, 0.012 m beyond) and the mean-a₂ check's value is their mean.
 #[test]
 fn heights_figure_of_second_harmonic_checks_draws_a2() {
-    use meadow::validate::figures::{self, Measure};
+    use meadow::validate::figures::Measure;
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("a2");
-    write_case(
-        &dir,
-        CASE,
-        r#"
+    let checks = r#"
 [gauge_sets]
 all = ["a", "c"]
 [[runs]]
@@ -338,33 +369,18 @@ source = "closed form"
 quantity = { kind = "harmonic2_spread", run = "r", gauges = "all" }
 tolerance = { quick = { max = 1.0 } }
 source = "closed form"
-"#,
-    );
-    let runner =
-        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
-            write_gauges(toml, out, &|_, x, t| {
-                let a2 = if x > 5.0 { 0.012 } else { 0.02 };
-                0.05 * (PI * t).cos() + a2 * (2.0 * PI * t).cos()
-            });
-            Ok(())
-        };
-    let o = opts(tmp.path(), Tier::Quick, &runner);
-    let r = validate::run_case_dir(&dir, &o).unwrap();
-    assert!(r.passed(), "{:?}", r.checks);
-    let cfg = validate::load(&dir, tmp.path()).unwrap();
+"#;
+    let eta = |x: f64, t: f64| {
+        let a2 = if x > 5.0 { 0.012 } else { 0.02 };
+        0.05 * (PI * t).cos() + a2 * (2.0 * PI * t).cos()
+    };
+    let (r, cfg, figs) = judged_heights(tmp.path(), "a2", checks, &eta, &[Measure::A2], &|_| {
+        Vec::new()
+    });
     for c in &cfg.checks {
         assert_eq!(Measure::of(&c.quantity), Some(Measure::A2));
     }
-    let run = validate::record::RunResult::load_dir(&tmp.path().join("reports/a2/r")).unwrap();
-    let runs = std::collections::BTreeMap::from([("r".to_string(), run)]);
-    let planned = std::collections::BTreeSet::from(["r".to_string()]);
-    let ctx = validate::evaluate::Ctx {
-        runs: &runs,
-        planned: &planned,
-        analysis: &cfg.tier(Tier::Quick).analysis,
-    };
-    let groups = [(String::new(), vec!["r".to_string()])];
-    let h = figures::heights_panels(&ctx, Measure::A2, &groups, &Default::default(), &[]);
+    let h = &figs[0];
     let drawn = &h.panels[0].runs[0].curve;
     let at = |x: f64| drawn.y[drawn.x.iter().position(|&v| v == x).unwrap()];
     assert!(
@@ -373,10 +389,6 @@ source = "closed form"
     );
     let mean = r.checks[0].value.unwrap();
     assert!((mean - 0.5 * (at(2.0) + at(6.0))).abs() < 1e-12, "{mean}");
-    assert!(tmp
-        .path()
-        .join("reports/a2/heights_along_flume.png")
-        .is_file());
 }
 
 /// Stokes' second-order bound harmonic `a₂ = (k a₁²/4) cosh kh (2 + cosh 2kh)/sinh³ kh` (Dean &

@@ -15,6 +15,9 @@ use crate::sph::particles::Particles;
 use crate::wavemaker::absorption::AbsorberState;
 use serde::{Deserialize, Serialize};
 
+/// The checkpoint's file name in a run's output folder.
+pub const FILE: &str = "checkpoint.bin";
+
 /// Where the run driver stands.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct DriverState {

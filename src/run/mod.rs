@@ -409,7 +409,7 @@ impl<'a> Driver<'a> {
         sim: &mut Simulation,
         mut absorber: Option<Absorber>,
     ) -> Result<Self, RunError> {
-        let ck: Checkpoint = crate::io::checkpoint::read(&dir.join("checkpoint.bin"))?;
+        let ck: Checkpoint = crate::io::checkpoint::read(&dir.join(checkpoint::FILE))?;
         sim.restore(ck.particles, ck.clock);
         if let (Some(a), Some((correction, state))) = (&mut absorber, ck.absorber) {
             sim.piston_correction = Some(correction);
@@ -544,7 +544,7 @@ impl<'a> Driver<'a> {
                 .as_ref()
                 .map(|a| (sim.piston_correction.unwrap_or_default(), a.state)),
         };
-        crate::io::checkpoint::write(&self.dir.join("checkpoint.bin"), &ck)?;
+        crate::io::checkpoint::write(&self.dir.join(checkpoint::FILE), &ck)?;
         add_since(&mut self.seconds.checkpoints, t0);
         Ok(())
     }

@@ -1090,56 +1090,44 @@ impl Simulation {
         let (lo, hi) = self.par.rho_bounds;
         let p = &self.p;
         let g = &self.grid;
-        let bad = |i: usize| -> Option<String> {
-            let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
-            if !(x.is_finite()
-                && z.is_finite()
-                && p.u[i].is_finite()
-                && p.w[i].is_finite()
-                && r.is_finite())
-            {
-                Some("NaN or infinite value".to_string())
-            } else if !g.contains(x, z) {
-                Some(format!(
-                    "left the domain [{:.4}, {:.4}] × [{:.4}, {:.4}] m",
-                    g.x0,
-                    g.x1(),
-                    g.z0,
-                    g.z1()
-                ))
-            } else if r < lo || r > hi {
-                Some(format!("density {r:.3} kg/m³ outside [{lo}, {hi}]"))
-            } else {
-                None
-            }
-        };
-        // A branch-free test over chunks first (the common case: nothing wrong); then the first
-        // offending particle in index order, with its cause.
         let (x1, z1) = (g.x1(), g.z1());
+        // Whether particle `i` is inside the grid with its density in bounds and its velocity
+        // finite (NaN fails every comparison, ±∞ the bounds): branch-free, so that the common
+        // case — nothing wrong — is one cheap pass over chunks.
+        let sound = |i: usize| {
+            let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
+            (x >= g.x0)
+                & (x < x1)
+                & (z >= g.z0)
+                & (z < z1)
+                & (r >= lo)
+                & (r <= hi)
+                & p.u[i].is_finite()
+                & p.w[i].is_finite()
+        };
         let any = (0..p.len())
             .into_par_iter()
             .with_min_len(MIN_LEN)
-            .fold(
-                || false,
-                |acc, i| {
-                    let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
-                    let ok = (x >= g.x0)
-                        & (x < x1)
-                        & (z >= g.z0)
-                        & (z < z1)
-                        & (r >= lo)
-                        & (r <= hi)
-                        & p.u[i].is_finite()
-                        & p.w[i].is_finite();
-                    acc | !ok
-                },
-            )
+            .fold(|| false, |acc, i| acc | !sound(i))
             .reduce(|| false, |a, b| a | b);
-        let found = if any {
-            (0..p.len()).find_map(|i| bad(i).map(|c| (i, c)))
-        } else {
-            None
-        };
+        // Then the first offender in index order, and what is wrong with it.
+        let found = any
+            .then(|| (0..p.len()).find(|&i| !sound(i)))
+            .flatten()
+            .map(|i| {
+                let (x, z, r) = (p.x[i], p.z[i], p.rho[i]);
+                let cause = if ![x, z, p.u[i], p.w[i], r].iter().all(|v| v.is_finite()) {
+                    "NaN or infinite value".to_string()
+                } else if !g.contains(x, z) {
+                    format!(
+                        "left the domain [{:.4}, {:.4}] × [{:.4}, {:.4}] m",
+                        g.x0, x1, g.z0, z1
+                    )
+                } else {
+                    format!("density {r:.3} kg/m³ outside [{lo}, {hi}]")
+                };
+                (i, cause)
+            });
         match found {
             None => Ok(()),
             Some((i, cause)) => Err(Blowup {

@@ -125,10 +125,7 @@ pub fn failed_run(dir: &Path, text: &str) -> Option<String> {
 /// so that a task that stops half-way is never taken for a finished run.
 pub fn clear_outputs(dir: &Path) -> std::io::Result<()> {
     for f in ["gauges.csv", "summary.json", FAILED_FILE] {
-        match std::fs::remove_file(dir.join(f)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
-            _ => {}
-        }
+        super::remove_if_present(&dir.join(f))?;
     }
     Ok(())
 }
@@ -170,16 +167,11 @@ pub fn run_task(
     let resume = checkpoint.is_file() && run_dir.join("gauges.csv").is_file();
     if resume {
         for f in ["summary.json", FAILED_FILE] {
-            match std::fs::remove_file(run_dir.join(f)) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e.into()),
-                _ => {}
-            }
+            super::remove_if_present(&run_dir.join(f))?;
         }
     } else {
         clear_outputs(run_dir)?;
-        if checkpoint.is_file() {
-            std::fs::remove_file(&checkpoint)?;
-        }
+        super::remove_if_present(&checkpoint)?;
     }
     let cx = RunContext {
         threads,

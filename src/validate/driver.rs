@@ -600,8 +600,8 @@ impl<'a> Execution<'a> {
             && checkpoint.is_file()
             && run_dir.join("gauges.csv").is_file()
             && std::fs::read_to_string(run_dir.join("case.toml")).is_ok_and(|t| t == text);
-        if !resume && checkpoint.is_file() {
-            std::fs::remove_file(&checkpoint)?;
+        if !resume {
+            super::remove_if_present(&checkpoint)?;
         }
         std::fs::write(run_dir.join("case.toml"), &text)?;
         Ok(Prepared::Run {

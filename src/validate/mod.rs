@@ -84,7 +84,15 @@ pub struct RunContext {
 
 /// The checkpoint a run of `meadow validate` writes in its folder while it runs (and removes
 /// when it ends).
-pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+pub use crate::run::checkpoint::FILE as CHECKPOINT_FILE;
+
+/// Remove `path` if it exists.
+pub(crate) fn remove_if_present(path: &Path) -> std::io::Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    }
+}
 
 /// The production runner: the SPH solver ([`crate::run::run_case`]) on the validated case.
 pub fn solver_runner(
@@ -108,13 +116,8 @@ pub fn solver_runner(
     };
     crate::run::run_case(&case, out, &opts).map_err(|e| RunFailure(format!("solver: {e}")))?;
     // A finished run needs no checkpoint (and a report should not carry one).
-    match std::fs::remove_file(out.join(CHECKPOINT_FILE)) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(RunFailure(format!(
-            "cannot remove {}: {e}",
-            out.join(CHECKPOINT_FILE).display()
-        ))),
-        _ => Ok(()),
-    }
+    let ck = out.join(CHECKPOINT_FILE);
+    remove_if_present(&ck).map_err(|e| RunFailure(format!("cannot remove {}: {e}", ck.display())))
 }
 
 /// The label of the failed check a failed run or calibration adds to its case's report.
