@@ -82,6 +82,7 @@ fn summary_of(toml: &str) -> meadow::run::RunSummary {
         c0: 0.0,
         vegetation: meadow::sph::vegetation::VegetationDrag::new(&case.vegetation, |_| 0.0)
             .report(),
+        numerics: Some(case.numerics.clone()),
     }
 }
 
@@ -620,6 +621,82 @@ source = "closed form 2a"
         2,
         "a current Cd is reused"
     );
+}
+
+/// `--reuse` does not take a run made with other numerics than this build resolves from the same
+/// case text (a default changed while the text did not): one whose summary records another
+/// coefh, or an older summary without the record whose smoothing length, sound speed or wall
+/// particles differ from this build's flume, is run again; one with this build's numerics, or
+/// an older summary whose h, c0 and particle counts agree with this build's flume, is reused.
+#[test]
+fn reuse_reruns_a_run_made_with_other_numerics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("reuse_num");
+    write_case(
+        &dir,
+        CASE,
+        r#"
+[analysis]
+t_start = 0.0
+segment = 40.0
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "hrms", run = "r", at = "a" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 1e-12 } }
+source = "closed form 2a"
+"#,
+    );
+    // 0: other coefh recorded; 1: this build's; 2: no record, h off by 1e-6; 3: no record, this
+    // build's flume; 4: no record, one wall particle fewer
+    let variant = std::sync::atomic::AtomicUsize::new(0);
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
+            let mut summary = summary_of(toml);
+            let (sim, _) = meadow::run::setup::build(&parsed(toml)).unwrap();
+            summary.h = sim.par.h;
+            summary.c0 = sim.par.eos.c0;
+            summary.boundary_particles = sim.p.nb;
+            summary.fluid_particles = sim.p.nf();
+            match variant.load(std::sync::atomic::Ordering::SeqCst) {
+                0 => summary.numerics.as_mut().unwrap().coefh *= 0.75,
+                1 => {}
+                2 => {
+                    summary.numerics = None;
+                    summary.h *= 1.0 + 1e-6;
+                }
+                3 => summary.numerics = None,
+                _ => {
+                    summary.numerics = None;
+                    summary.boundary_particles -= 1;
+                }
+            }
+            let json = serde_json::to_string(&summary).unwrap();
+            assert_eq!(json.contains("\"numerics\""), summary.numerics.is_some());
+            std::fs::write(out.join("summary.json"), json).unwrap();
+            Ok(())
+        };
+    let mut o = opts(tmp.path(), Tier::Quick, &runner);
+    let count = || calls.load(std::sync::atomic::Ordering::SeqCst);
+    // each variant: made once, then offered to --reuse; (variant, reused?)
+    for (v, reused) in [(0, false), (1, true), (2, false), (3, true), (4, false)] {
+        o.reuse = None;
+        variant.store(v, std::sync::atomic::Ordering::SeqCst);
+        validate::run_case_dir(&dir, &o).unwrap();
+        let made = count();
+        o.reuse = Some(tmp.path().join("reports"));
+        // a re-run writes the variant again, so a non-reusable one stays non-reusable
+        validate::run_case_dir(&dir, &o).unwrap();
+        assert_eq!(
+            count() == made,
+            reused,
+            "variant {v}: reused = {reused} expected"
+        );
+    }
 }
 
 /// Incident a_I cos(ωt − kx) plus reflected a_R cos(ωt + kx + φ) at two gauges: Goda & Suzuki

@@ -414,8 +414,9 @@ pub struct NumericsFile {
     pub diffusion_surface: Option<f64>,
 }
 
-/// Validated numerical parameters.
-#[derive(Debug, Clone, Serialize)]
+/// Validated numerical parameters (a run's `summary.json` records them, so that `--reuse` can
+/// tell a run made with other defaults from one of this build).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Numerics {
     /// coefh.
     pub coefh: f64,

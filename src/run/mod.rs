@@ -135,6 +135,10 @@ pub struct RunSummary {
     pub c0: f64,
     /// The vegetation hook's report, per patch.
     pub vegetation: Vec<crate::sph::vegetation::PatchReport>,
+    /// The numerics the run used: the case's `[numerics]` with this build's defaults filled in
+    /// (absent from summaries written before they were recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub numerics: Option<crate::case::flume::Numerics>,
 }
 
 /// Why a run stopped.
@@ -245,6 +249,7 @@ fn run_in_pool(case: &Case, out_dir: &Path, opts: &RunOptions) -> Result<RunSumm
             .as_ref()
             .map(|v| v.report())
             .unwrap_or_default(),
+        numerics: Some(case.numerics.clone()),
     };
     let json =
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Other(e.to_string()))?;

@@ -640,13 +640,15 @@ fn gauge_positions(r: &RunDef) -> String {
         .join(", ")
 }
 
-/// `{column}` in every string of `v` replaced by the row's text (other braces are kept).
+/// `{column}` in every string of `v` replaced by the row's text, `{column:.N}` by its number
+/// rounded to N decimals (for labels: a digitised 3.25e-16 reads as 0.00); other braces are kept.
 fn substitute(v: &toml::Value, row: &BTreeMap<String, String>) -> toml::Value {
     match v {
         toml::Value::String(s) => {
             let mut out = s.clone();
             for (c, text) in row {
                 out = out.replace(&format!("{{{c}}}"), text);
+                out = rounded(&out, c, text);
             }
             toml::Value::String(out)
         }
@@ -665,6 +667,44 @@ fn substitute(v: &toml::Value, row: &BTreeMap<String, String>) -> toml::Value {
         ),
         other => other.clone(),
     }
+}
+
+/// Every `{column:.N}` of `s` (N one or two digits) replaced by `text` as a number with N
+/// decimals; left as it is when `text` is not a number.
+fn rounded(s: &str, column: &str, text: &str) -> String {
+    let open = format!("{{{column}:.");
+    let Ok(x) = text.trim().parse::<f64>() else {
+        return s.to_string();
+    };
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some(i) = rest.find(&open) {
+        let after = &rest[i + open.len()..];
+        let digits = after.bytes().take_while(u8::is_ascii_digit).count();
+        match (
+            after[..digits].parse::<usize>(),
+            after[digits..].starts_with('}'),
+        ) {
+            (Ok(n), true) if (1..=2).contains(&digits) => {
+                // -0.00 would read as a sign the data do not have
+                let v = format!("{x:.n$}");
+                let v = if v.trim_start_matches(['-', '0', '.']).is_empty() {
+                    v.trim_start_matches('-').to_string()
+                } else {
+                    v
+                };
+                out.push_str(&rest[..i]);
+                out.push_str(&v);
+                rest = &after[digits + 1..];
+            }
+            _ => {
+                out.push_str(&rest[..i + open.len()]);
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 fn unique_labels(checks: &[CheckDef]) -> Result<(), String> {
@@ -1426,5 +1466,28 @@ impl Scope<'_> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rounded;
+
+    #[test]
+    fn a_rounded_column_reads_as_a_number_with_its_decimals() {
+        let s = "H/H0 at x = {x_m:.2} m, raw {x_m}";
+        assert_eq!(
+            rounded(s, "x_m", "3.25014394173217e-16"),
+            "H/H0 at x = 0.00 m, raw {x_m}"
+        );
+        assert_eq!(rounded(s, "x_m", "-1e-9"), "H/H0 at x = 0.00 m, raw {x_m}");
+        assert_eq!(
+            rounded("{x_m:.1}/{x_m:.3}", "x_m", "3.9016688"),
+            "3.9/3.902"
+        );
+        // not a number, another column, or no digits: left alone
+        assert_eq!(rounded(s, "x_m", "g5"), s);
+        assert_eq!(rounded(s, "case", "14"), s);
+        assert_eq!(rounded("{x_m:.}", "x_m", "1.5"), "{x_m:.}");
     }
 }

@@ -1,26 +1,24 @@
 //! `--reuse DIR`: a run whose `DIR/<case>/<run>/case.toml` is exactly the text this invocation
 //! assembles, which finished (`gauges.csv`, and a `summary.json` that reads as the solver's
-//! summary), and whose vegetation is what this build derives from that text, is copied instead of
-//! being run again.
+//! summary), whose numerics are those this build resolves from that text (its defaults filled
+//! in), and whose vegetation is what this build derives from it, is copied instead of being run
+//! again. The case text alone does not say which defaults a run had: a case that leaves
+//! `[numerics]` to the defaults reads the same before and after a default changes.
 
 use super::record::validated_case;
+use crate::case::Case;
 use crate::run::RunSummary;
 use std::path::Path;
 
-/// Whether `dir` holds a finished run of exactly `text` whose vegetation is current
-/// (`same_vegetation`); `base` resolves relative paths of the case.
+/// Whether `dir` holds a finished run of exactly `text` made with this build's numerics
+/// ([`same_numerics`]) and vegetation ([`same_vegetation`]); `base` resolves relative paths of
+/// the case.
 pub fn reusable(dir: &Path, text: &str, base: &Path) -> bool {
-    std::fs::read_to_string(dir.join("case.toml")).is_ok_and(|t| t == text)
-        && dir.join("gauges.csv").is_file()
-        && same_vegetation(dir, text, base)
-}
-
-/// Whether the run's `summary.json` reports the vegetation (Cd, the relation's Re/KC/Q, drag
-/// heights: [`crate::sph::vegetation::VegetationDrag::report`]) that this build derives from the
-/// same case text. A Cd relation's inputs can change with the code while the case text does not;
-/// such a run is run again rather than reused with a stale Cd. A summary that does not read, or a
-/// case that does not validate, is not reusable.
-fn same_vegetation(dir: &Path, text: &str, base: &Path) -> bool {
+    if !(std::fs::read_to_string(dir.join("case.toml")).is_ok_and(|t| t == text)
+        && dir.join("gauges.csv").is_file())
+    {
+        return false;
+    }
     let Some(used) = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|s| serde_json::from_str::<RunSummary>(&s).ok())
@@ -30,10 +28,37 @@ fn same_vegetation(dir: &Path, text: &str, base: &Path) -> bool {
     let Ok(case) = validated_case(text, base, "reuse") else {
         return false;
     };
+    same_numerics(&used, &case) && same_vegetation(&used, &case)
+}
+
+/// Whether the run used the numerics this build resolves from the same case text. A summary
+/// that records them must equal them; an older one (without the record) must at least agree
+/// with what they imply here — the smoothing length (coefh), the sound speed (coefsound) and the
+/// number of wall particles (the wall model's layers) of the flume this build sets up — to one
+/// part in 10¹²; a run of other defaults that imply the same three is not caught.
+fn same_numerics(used: &RunSummary, case: &Case) -> bool {
+    if let Some(n) = &used.numerics {
+        return *n == case.numerics;
+    }
+    let Ok((sim, _)) = crate::run::setup::build(case) else {
+        return false;
+    };
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+    close(used.h, sim.par.h)
+        && close(used.c0, sim.par.eos.c0)
+        && used.boundary_particles == sim.p.nb
+        && used.fluid_particles == sim.p.nf()
+}
+
+/// Whether the run's `summary.json` reports the vegetation (Cd, the relation's Re/KC/Q, drag
+/// heights: [`crate::sph::vegetation::VegetationDrag::report`]) that this build derives from the
+/// same case. A Cd relation's inputs can change with the code while the case text does not;
+/// such a run is run again rather than reused with a stale Cd.
+fn same_vegetation(used: &RunSummary, case: &Case) -> bool {
     let now = crate::sph::vegetation::VegetationDrag::new(&case.vegetation, |_| 0.0).report();
     match (
         serde_json::to_value(now),
-        serde_json::to_value(used.vegetation),
+        serde_json::to_value(&used.vegetation),
     ) {
         (Ok(now), Ok(used)) => json_close(&now, &used),
         _ => false,
