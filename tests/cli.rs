@@ -233,14 +233,18 @@ fn tiny_validate(out: &std::path::Path) -> Command {
 /// every tenth of its duration; killed during its first run and given the same command with
 /// `--resume`, it says that run resumed from its checkpoint, and every run's `gauges.csv` is
 /// byte for byte that of an uninterrupted validation; no checkpoint is left behind. Without
-/// `--resume` a checkpoint found there is removed and the run starts afresh.
+/// `--resume` a checkpoint found there is removed and the run starts afresh. A checkpoint whose
+/// run was started with other numerics than this build resolves (its `made_with.json`, here with
+/// another coefh) is not resumed: `--resume` starts that run afresh and says why, and
+/// `meadow run --resume` on its folder stops with an error naming the record.
 #[test]
 fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
     let tmp = tempfile::tempdir().unwrap();
-    let (whole, cut, fresh) = (
+    let (whole, cut, fresh, other) = (
         tmp.path().join("whole"),
         tmp.path().join("cut"),
         tmp.path().join("fresh"),
+        tmp.path().join("other"),
     );
     let o = tiny_validate(&whole).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -283,6 +287,33 @@ fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
         said_fresh.contains("tiny_flume/cal: started (run 1 of 3"),
         "{said_fresh}"
     );
+    interrupt(&other);
+    let made = other.join("tiny_flume/cal/made_with.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&made).unwrap()).unwrap();
+    let coefh = record["numerics"]["coefh"].as_f64().unwrap();
+    record["numerics"]["coefh"] = serde_json::json!(coefh * 0.75);
+    std::fs::write(&made, record.to_string()).unwrap();
+    let o = meadow()
+        .arg("run")
+        .arg("--resume")
+        .arg(other.join("tiny_flume/cal"))
+        .output()
+        .unwrap();
+    let said_run = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{said_run}");
+    assert!(
+        said_run.contains("other numerics") && said_run.contains("made_with.json"),
+        "{said_run}"
+    );
+    let o = tiny_validate(&other).arg("--resume").output().unwrap();
+    let said_other = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{said_other}");
+    assert!(
+        said_other.contains("tiny_flume/cal: its checkpoint was made with other numerics")
+            && said_other.contains("tiny_flume/cal: started (run 1 of 3"),
+        "{said_other}"
+    );
     for run in ["cal", "order2", "main"] {
         let read = |d: &std::path::Path| {
             std::fs::read(d.join("tiny_flume").join(run).join("gauges.csv")).unwrap()
@@ -292,7 +323,11 @@ fn validate_resume_continues_an_interrupted_run_bit_for_bit() {
             read(&whole) == read(&fresh),
             "{run}: restarted gauges differ"
         );
-        for d in [&whole, &cut, &fresh] {
+        assert!(
+            read(&whole) == read(&other),
+            "{run}: restarted (other numerics) gauges differ"
+        );
+        for d in [&whole, &cut, &fresh, &other] {
             assert!(
                 !d.join("tiny_flume")
                     .join(run)

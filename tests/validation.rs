@@ -80,8 +80,9 @@ fn summary_of(toml: &str) -> meadow::run::RunSummary {
         dp: 0.0,
         h: 0.0,
         c0: 0.0,
-        vegetation: meadow::sph::vegetation::VegetationDrag::new(&case.vegetation, |_| 0.0)
-            .report(),
+        vegetation: meadow::run::setup::vegetation_of(&case)
+            .map(|v| v.report())
+            .unwrap_or_default(),
         numerics: Some(case.numerics.clone()),
     }
 }

@@ -200,7 +200,10 @@ fn mean_drag_power(dir: &std::path::Path, name: &str, t0: f64) -> (f64, f64) {
 /// over the canopy computed from the flume's own (interpolated) velocity field,
 /// and moving the canopy top by dp/2 relative to the particle rows (2.8 dp) changes that ratio by
 /// less than 3 % — the canopy's drag does not depend on where the rows fall. Numerics: mDBC walls
-/// with free slip, coefh 2.0, `canopy_cells = true` (particle-cell fractions).
+/// with free slip, coefh 2.0, `canopy_cells = true` (particle-cell fractions, the default).
+/// On a slope the rows' heights above the bed vary along the canopy, so particles as points
+/// (`canopy_cells = false`) pass this too (ratios 1.041 and 1.052 measured); the flat-bed test
+/// below is the one that tells the two apart.
 #[test]
 fn thin_canopy_receives_the_drag_work_of_its_flow() {
     let dp = 0.02;
@@ -266,5 +269,89 @@ fn thin_canopy_receives_the_drag_work_of_its_flow() {
     assert!(
         (ratios[1] / ratios[0] - 1.0).abs() < 0.03,
         "ratios {ratios:?}"
+    );
+}
+
+/// Drag power on the particles against `∫ ½ρ Cd a |u|³` over the canopy from the flume's own
+/// velocity field (time means over 3–6 s) of a thin layer `[z0, z0 + 2.3 dp)` above a flat bed
+/// (regular waves H 0.03 m, T 1.2 s, h 0.2 m, dp 0.02 m), with particle cells or points.
+fn flat_layer_drag_ratio(z0_dp: f64, cells: bool) -> f64 {
+    let dp = 0.02;
+    let text = format!(
+        r#"
+        [flume]
+        length = 3.0
+        depth = 0.2
+        damping = {{ x_start = 2.4 }}
+        [particles]
+        dp = {dp}
+        [numerics]
+        coefsound = 10.0
+        canopy_cells = {cells}
+        [wavemaker]
+        kind = "regular"
+        height = 0.03
+        period = 1.2
+        ramp = 1.2
+        [run]
+        duration = 6.0
+        [[vegetation]]
+        x_start = 1.0
+        x_end = 2.0
+        height = {top}
+        [[vegetation.layers]]
+        z_min = {z0}
+        z_max = {top}
+        n = 1000.0
+        b = 0.005
+        cd = 1.0
+        [[gauges]]
+        name = "veg"
+        kind = "drag_power"
+        patch = 0
+        "#,
+        z0 = z0_dp * dp,
+        top = (z0_dp + 2.3) * dp
+    );
+    let case = meadow::case::CaseFile::from_toml(&text)
+        .unwrap()
+        .validate("thin_layer")
+        .unwrap();
+    let dir = std::env::temp_dir().join(format!("meadow_thin_layer_{z0_dp}_{cells}"));
+    let opts = meadow::run::RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    meadow::run::run_case(&case, &dir, &opts).unwrap();
+    let (p, f) = mean_drag_power(&dir, "veg", 3.0);
+    let _ = std::fs::remove_dir_all(&dir);
+    eprintln!(
+        "layer [{z0_dp}, {}) dp, cells {cells}: particles {p:.4e} W/m, field {f:.4e} W/m, ratio {:.4}",
+        z0_dp + 2.3,
+        p / f
+    );
+    assert!(f > 0.0, "no drag work in the field");
+    p / f
+}
+
+/// Issue 14 item 4 on a flat bed, where the rows' heights above the bed are the same all along
+/// the canopy: a layer 2.3 dp thick, and the same layer shifted up by dp/2 relative to the
+/// particle rows, each receive their flow's drag work within 10 %, and the shift changes that
+/// by less than 3 % — with particle cells (the default). As points the shift takes the layer
+/// from 2 rows to 3 (rows at 0.5, 1.5, 2.5 dp above the bed): the control asserts that this
+/// configuration does tell the two apart (the ratio moves by more than 20 %).
+#[test]
+fn thin_canopy_drag_does_not_depend_on_where_the_rows_fall() {
+    let low = flat_layer_drag_ratio(0.0, true);
+    let high = flat_layer_drag_ratio(0.5, true);
+    for r in [low, high] {
+        assert!((r - 1.0).abs() < 0.10, "cells: ratio {r}");
+    }
+    assert!((high / low - 1.0).abs() < 0.03, "cells: {low} -> {high}");
+    let low_p = flat_layer_drag_ratio(0.0, false);
+    let high_p = flat_layer_drag_ratio(0.5, false);
+    assert!(
+        (high_p / low_p - 1.0).abs() > 0.20,
+        "points: {low_p} -> {high_p} (the control no longer discriminates)"
     );
 }

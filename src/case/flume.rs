@@ -399,7 +399,8 @@ pub struct NumericsFile {
     /// Kernel-gradient correction (CCSPH) with this minimum determinant (none if absent).
     pub ccsph_min_det: Option<f64>,
     /// Weigh each particle's vegetation drag by its cell's fraction inside the canopy
-    /// (`crate::sph::vegetation`, *Particle cells*; default false: a particle is a point).
+    /// (`crate::sph::vegetation`, *Particle cells*; default true; false: a particle is a point,
+    /// which gives a canopy 2.3 dp tall on a slope about half its flow's drag work).
     pub canopy_cells: Option<bool>,
     /// Particle shifting coefficient A (Lind et al. 2012 with Skillen et al. 2013's
     /// D = A h |v| Δt; `crate::sph::terms::shifting`), 0 (off) to 6; default 0 (off; the
@@ -505,7 +506,7 @@ impl NumericsFile {
                 .map(|d| check_range("numerics.ccsph_min_det", d, 0.0, 1.0, ""))
                 .transpose()?,
             boundary: self.boundary.unwrap_or(BoundaryModel::Mdbc),
-            canopy_cells: self.canopy_cells.unwrap_or(false),
+            canopy_cells: self.canopy_cells.unwrap_or(true),
             shifting: check_range(
                 "numerics.shifting",
                 self.shifting.unwrap_or(0.0),

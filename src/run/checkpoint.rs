@@ -62,6 +62,46 @@ pub struct Checkpoint {
     pub absorber: Option<(PistonCorrection, AbsorberState)>,
 }
 
+/// The file, next to the checkpoint, that records what a run was started with ([`MadeWith`]).
+pub const MADE_WITH_FILE: &str = "made_with.json";
+
+/// What a run was started with beyond its case text: the numerics this build resolved (defaults
+/// filled in) and the vegetation it derived (Cd, drag heights, the particles' drag cell). A
+/// checkpoint resumes only under a build that resolves the same, so that a default changed
+/// between the interruption and the resume does not make one record of two formulations.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct MadeWith {
+    /// The resolved numerics.
+    pub numerics: crate::case::flume::Numerics,
+    /// The vegetation report, per patch.
+    pub vegetation: Vec<crate::sph::vegetation::PatchReport>,
+}
+
+impl MadeWith {
+    /// What this build makes of `case`.
+    pub fn of(case: &crate::case::Case) -> Self {
+        Self {
+            numerics: case.numerics.clone(),
+            vegetation: super::setup::vegetation_of(case)
+                .map(|v| v.report())
+                .unwrap_or_default(),
+        }
+    }
+
+    /// Whether the record in `dir` is this one: `None` without a record (a checkpoint of a
+    /// build before the record was kept), else whether it reads and equals `self`.
+    pub fn matches_record(&self, dir: &std::path::Path) -> Option<bool> {
+        let text = std::fs::read_to_string(dir.join(MADE_WITH_FILE)).ok()?;
+        Some(serde_json::from_str::<MadeWith>(&text).is_ok_and(|m| m == *self))
+    }
+
+    /// Write the record into `dir`.
+    pub fn write(&self, dir: &std::path::Path) -> std::io::Result<()> {
+        let json = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
+        std::fs::write(dir.join(MADE_WITH_FILE), json)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -386,6 +386,9 @@ impl<'a> Driver<'a> {
         sim: &Simulation,
         absorber: Option<Absorber>,
     ) -> Result<Self, RunError> {
+        checkpoint::MadeWith::of(case)
+            .write(dir)
+            .map_err(io_err(checkpoint::MADE_WITH_FILE))?;
         let columns = gauges::columns(&case.gauges);
         let mut csv = GaugeCsv::create(&dir.join("gauges.csv"), &columns)?;
         let mut state = DriverState::default();
@@ -414,6 +417,14 @@ impl<'a> Driver<'a> {
         sim: &mut Simulation,
         mut absorber: Option<Absorber>,
     ) -> Result<Self, RunError> {
+        if checkpoint::MadeWith::of(case).matches_record(dir) == Some(false) {
+            return Err(RunError::Other(format!(
+                "{}: the run was started with other numerics or vegetation than this build \
+                 resolves from the case ({} in that folder); run it again without --resume",
+                dir.join(checkpoint::FILE).display(),
+                checkpoint::MADE_WITH_FILE
+            )));
+        }
         let ck: Checkpoint = crate::io::checkpoint::read(&dir.join(checkpoint::FILE))?;
         sim.restore(ck.particles, ck.clock);
         if let (Some(a), Some((correction, state))) = (&mut absorber, ck.absorber) {

@@ -33,19 +33,27 @@ pub fn build(case: &Case) -> Result<(Simulation, Option<Absorber>), RunError> {
         Some(paddle),
         back,
     );
-    if !case.vegetation.is_empty() {
-        let flume = case.flume.clone();
-        sim.vegetation = Some(
-            VegetationDrag::new(&case.vegetation, move |x| flume.bed_z(x)).with_particle_size(
-                if case.numerics.canopy_cells {
-                    case.particles.dp
-                } else {
-                    0.0
-                },
-            ),
-        );
-    }
+    sim.vegetation = vegetation_of(case);
     Ok((sim, absorber))
+}
+
+/// The vegetation drag of a case (none without patches): over the flume's bed, each particle
+/// weighing its drag over its `dp × dp` cell with `numerics.canopy_cells` (the default), else a
+/// point. Its [`VegetationDrag::report`] is what a run's `summary.json` records.
+pub fn vegetation_of(case: &Case) -> Option<VegetationDrag> {
+    if case.vegetation.is_empty() {
+        return None;
+    }
+    let flume = case.flume.clone();
+    Some(
+        VegetationDrag::new(&case.vegetation, move |x| flume.bed_z(x)).with_particle_size(
+            if case.numerics.canopy_cells {
+                case.particles.dp
+            } else {
+                0.0
+            },
+        ),
+    )
 }
 
 /// The simulation of a case alone ([`build`] without the absorption controller, which only the

@@ -152,6 +152,11 @@ pub struct PatchReport {
     pub layers: Vec<LayerReport>,
     /// Range warnings of the Cd relations.
     pub warnings: Vec<String>,
+    /// The side of the cell over which each particle weighs its drag \[m\] (`dp` with
+    /// `numerics.canopy_cells`, module doc *Particle cells*; 0: each particle is a point, as in
+    /// summaries written before this was recorded).
+    #[serde(default)]
+    pub particle_cell: f64,
 }
 
 fn layer_report(l: &Layer) -> LayerReport {
@@ -229,6 +234,7 @@ impl VegetationDrag {
                 drag_on_vertical: p.drag_on_vertical,
                 layers: p.layers.iter().map(layer_report).collect(),
                 warnings: p.warnings.clone(),
+                particle_cell: 0.0,
             });
         }
         Self {
@@ -245,6 +251,9 @@ impl VegetationDrag {
     /// canopy (module doc: particle cells); without this, each particle is a point.
     pub fn with_particle_size(mut self, dp: f64) -> Self {
         self.half = 0.5 * dp;
+        for r in &mut self.reports {
+            r.particle_cell = dp;
+        }
         self
     }
 

@@ -593,13 +593,30 @@ impl<'a> Execution<'a> {
             self.load(j, &rn, &run_dir, &text);
             return Ok(Prepared::Settled);
         }
-        // `--resume`: an interrupted run of exactly this text continues from its checkpoint;
-        // any other checkpoint is stale and goes.
+        // `--resume`: an interrupted run of exactly this text, started with the numerics and
+        // vegetation this build resolves from it (`made_with.json`; a checkpoint without the
+        // record predates it and is taken on its text), continues from its checkpoint; any
+        // other checkpoint is stale and goes.
         let checkpoint = run_dir.join(super::CHECKPOINT_FILE);
-        let resume = self.opts.resume
+        let same_text = self.opts.resume
             && checkpoint.is_file()
             && run_dir.join("gauges.csv").is_file()
             && std::fs::read_to_string(run_dir.join("case.toml")).is_ok_and(|t| t == text);
+        let resume = same_text && {
+            let made = super::record::validated_case(&text, &self.cfg.dir, &rn)
+                .map(|c| crate::run::checkpoint::MadeWith::of(&c).matches_record(&run_dir));
+            match made {
+                Ok(Some(false)) | Err(_) => {
+                    eprintln!(
+                        "{}/{rn}: its checkpoint was made with other numerics or vegetation \
+                         than this build resolves; run from the start",
+                        self.cfg.name
+                    );
+                    false
+                }
+                Ok(_) => true,
+            }
+        };
         if !resume {
             super::remove_if_present(&checkpoint)?;
         }

@@ -51,11 +51,13 @@ fn same_numerics(used: &RunSummary, case: &Case) -> bool {
 }
 
 /// Whether the run's `summary.json` reports the vegetation (Cd, the relation's Re/KC/Q, drag
-/// heights: [`crate::sph::vegetation::VegetationDrag::report`]) that this build derives from the
-/// same case. A Cd relation's inputs can change with the code while the case text does not;
+/// heights, the particles' drag cell: [`crate::sph::vegetation::VegetationDrag::report`]) that
+/// this build derives from the same case. A Cd relation's inputs can change with the code while the case text does not;
 /// such a run is run again rather than reused with a stale Cd.
 fn same_vegetation(used: &RunSummary, case: &Case) -> bool {
-    let now = crate::sph::vegetation::VegetationDrag::new(&case.vegetation, |_| 0.0).report();
+    let now = crate::run::setup::vegetation_of(case)
+        .map(|v| v.report())
+        .unwrap_or_default();
     match (
         serde_json::to_value(now),
         serde_json::to_value(&used.vegetation),
