@@ -11,7 +11,7 @@ use crate::run::RunSummary;
 use std::path::Path;
 
 /// Whether `dir` holds a finished run of exactly `text` made with this build's numerics
-/// ([`same_numerics`]) and vegetation ([`same_vegetation`]); `base` resolves relative paths of
+/// (`same_numerics`) and vegetation (`same_vegetation`); `base` resolves relative paths of
 /// the case.
 pub fn reusable(dir: &Path, text: &str, base: &Path) -> bool {
     if !(std::fs::read_to_string(dir.join("case.toml")).is_ok_and(|t| t == text)
