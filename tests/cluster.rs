@@ -39,18 +39,24 @@ fn read(p: &Path) -> Vec<u8> {
 }
 
 /// `SUMMARY.md` and `summary.json` of a reports folder with the solver's wall times taken out
-/// (the only thing two makings of the same runs do not share): the `N s of solver time` of
-/// each case line, and the values of `run_seconds` (its keys, the runs, are kept).
+/// (the only thing two makings of the same runs do not share): the last column, solver seconds,
+/// of the cases table at the top of `SUMMARY.md`, and the values of `run_seconds` (its keys,
+/// the runs, are kept).
 fn without_wall_times(dir: &Path) -> (String, String) {
     let md = String::from_utf8(read(&dir.join("SUMMARY.md"))).unwrap();
+    let mut in_cases = false;
     let md: Vec<String> = md
         .lines()
-        .map(|l| match l.find(" s of solver time") {
-            Some(b) if l.starts_with("- **") => match l[..b].rfind(", ") {
-                Some(a) => format!("{}…{}", &l[..a + 2], &l[b..]),
-                None => l.to_string(),
-            },
-            _ => l.to_string(),
+        .map(|l| {
+            if l.starts_with("| case | tier | status |") {
+                in_cases = true;
+            } else if !l.starts_with('|') {
+                in_cases = false;
+            }
+            match l.trim_end_matches(" |").rfind(" | ") {
+                Some(a) if in_cases && !l.starts_with("|---") => format!("{} | … |", &l[..a]),
+                _ => l.to_string(),
+            }
         })
         .collect();
     let mut json: serde_json::Value =

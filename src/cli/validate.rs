@@ -41,17 +41,20 @@ pub struct Args {
     /// Take every run already finished in this reports folder whose `case.toml` is exactly the
     /// one this invocation would run (`gauges.csv` and a readable `summary.json` present) and run
     /// only the others: to add rows or runs to a report, or to finish an interrupted validation.
-    /// A run whose `summary.json` reports another vegetation (Cd, drag heights) than this build
-    /// derives from the same case is run again. The solver's version is not compared: after a
-    /// change to the solver, run without it.
+    /// A run whose `summary.json` reports other numerics (coefh, coefsound, wall model, ... with
+    /// this build's defaults filled in) or another vegetation (Cd, drag heights, drag cell) than
+    /// this build derives from the same case is run again. The solver's code itself is not
+    /// compared: after a change to the solver that keeps its options, run without it.
     #[arg(long)]
     pub reuse: Option<PathBuf>,
     /// Continue the runs an interrupted invocation left in `--out` from their last checkpoint
     /// (every run writes `checkpoint.bin` at each tenth of its duration and removes it when it
     /// ends): a run whose folder holds a checkpoint, its `gauges.csv` and exactly the `case.toml`
     /// this invocation assembles resumes there, bit for bit as if never stopped; the others run
-    /// from the start. Give the same command as before with `--resume` added. As with `--reuse`,
-    /// the solver's version is not compared: after a change to the solver, run without it.
+    /// from the start. Give the same command as before with `--resume` added. A checkpoint made
+    /// with other numerics or vegetation than this build resolves (`made_with.json`) is not
+    /// resumed: that run starts afresh, and says so. As with `--reuse`, the solver's code itself
+    /// is not compared: after a change to the solver that keeps its options, run without it.
     #[arg(long, conflicts_with_all = ["replay", "collect"])]
     pub resume: bool,
     /// Write the values of this quick-tier run to `<root>/baseline_quick.json` (the regression

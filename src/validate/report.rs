@@ -16,7 +16,24 @@ fn num(v: Option<f64>) -> String {
     }
 }
 
-/// The markdown summary table.
+/// A table cell: `|` escaped and line breaks folded, so a run's error message cannot break the
+/// table it is quoted in.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// A check's error in its tolerance's terms (per cent for a relative tolerance).
+fn error_text(k: &super::CheckResult) -> String {
+    match (k.error, k.tolerance.contains('%')) {
+        (Some(e), true) => format!("{:+.1}%", e * 100.0),
+        (e, _) => num(e),
+    }
+}
+
+/// The markdown summary, one screen first: the count, a table of the cases (tier, status,
+/// checks passed, runs, solver seconds), then every check that did not pass; below them each
+/// case's description and the full table of checks (case, quantity, reference, meadow, error,
+/// tolerance, pass, source).
 pub fn summary_markdown(cases: &[CaseReport]) -> String {
     let mut s = String::from("# meadow validation summary\n\n");
     let n: usize = cases.iter().map(|c| c.checks.len()).sum();
@@ -25,22 +42,50 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
         .map(|c| c.checks.iter().filter(|x| x.pass).count())
         .sum();
     let _ = writeln!(s, "{p} of {n} checks pass.\n");
+    s.push_str("| case | tier | status | checks passed | runs | solver time [s] |\n");
+    s.push_str("|---|---|---|---|---|---|\n");
     for c in cases {
         let secs: f64 = c.run_seconds.values().sum::<f64>() + 0.0;
         let passed = c.checks.iter().filter(|x| x.pass).count();
         let _ = writeln!(
             s,
-            "- **{}** ({} tier, {}; **{passed} of {} checks pass**; {} run{}, {:.0} s of solver \
-             time): {}",
+            "| {} | {} | {} | {passed} of {} | {} | {secs:.0} |",
             c.name,
             c.tier,
-            c.status,
+            cell(&c.status),
             c.checks.len(),
             c.run_seconds.len(),
-            if c.run_seconds.len() == 1 { "" } else { "s" },
-            secs,
-            c.description
         );
+    }
+    let failed: Vec<(&CaseReport, &super::CheckResult)> = cases
+        .iter()
+        .flat_map(|c| c.checks.iter().filter(|k| !k.pass).map(move |k| (c, k)))
+        .collect();
+    if !failed.is_empty() {
+        let _ = writeln!(s, "\n## Not passed ({})\n", failed.len());
+        s.push_str("| case | quantity | reference | meadow | error | tolerance |\n");
+        s.push_str("|---|---|---|---|---|---|\n");
+        for (c, k) in failed {
+            let note = k
+                .note
+                .as_ref()
+                .map(|n| format!(" ({})", cell(n)))
+                .unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "| {} | {}{note} | {} | {} | {} | {} |",
+                c.name,
+                cell(&k.quantity),
+                num(k.reference),
+                num(k.value),
+                error_text(k),
+                k.tolerance,
+            );
+        }
+    }
+    s.push_str("\n## Cases\n\n");
+    for c in cases {
+        let _ = writeln!(s, "- **{}**: {}", c.name, c.description);
         if !c.not_selected.is_empty() {
             let _ = writeln!(
                 s,
@@ -49,14 +94,11 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
             );
         }
     }
-    s.push_str("\n| case | quantity | reference | meadow | error | tolerance | pass | source |\n");
+    s.push_str("\n## Every check\n\n");
+    s.push_str("| case | quantity | reference | meadow | error | tolerance | pass | source |\n");
     s.push_str("|---|---|---|---|---|---|---|---|\n");
     for c in cases {
         for k in &c.checks {
-            let err = match (k.error, k.tolerance.contains('%')) {
-                (Some(e), true) => format!("{:+.1}%", e * 100.0),
-                (e, _) => num(e),
-            };
             let pass = if k.pass {
                 "yes".to_string()
             } else {
@@ -64,7 +106,7 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
                     "**NO**{}",
                     k.note
                         .as_ref()
-                        .map(|n| format!(" ({n})"))
+                        .map(|n| format!(" ({})", cell(n)))
                         .unwrap_or_default()
                 )
             };
@@ -72,13 +114,13 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
                 s,
                 "| {} | {} | {} | {} | {} | {} | {} | {} |",
                 c.name,
-                k.quantity,
+                cell(&k.quantity),
                 num(k.reference),
                 num(k.value),
-                err,
+                error_text(k),
                 k.tolerance,
                 pass,
-                k.source
+                cell(&k.source)
             );
         }
     }
@@ -119,4 +161,71 @@ pub fn write(dir: &Path, cases: &[CaseReport]) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::validate::{CheckResult, Tier};
+
+    fn check(i: usize, pass: bool) -> CheckResult {
+        CheckResult {
+            quantity: format!("height at gauge {i}"),
+            reference: Some(1.0),
+            value: Some(if pass { 1.01 } else { 1.5 }),
+            error: Some(if pass { 0.01 } else { 0.5 }),
+            tolerance: "±10%".into(),
+            pass,
+            source: "a table".into(),
+            note: None,
+            axis: "",
+            allowed: (Some(0.9), Some(1.1)),
+        }
+    }
+
+    /// The part above the case descriptions fits a 24-line screen however many checks a case
+    /// has: the count, one row per case, and the checks that did not pass (here one of 60 and
+    /// a failed run); a run's error quoted in a table cannot break it.
+    #[test]
+    fn the_summary_opens_with_a_screen_of_cases_and_misses() {
+        let mut checks: Vec<CheckResult> = (0..60).map(|i| check(i, i != 7)).collect();
+        checks.push(CheckResult::failed_run("solver: p | q\nat t = 1 s"));
+        let cases = vec![CaseReport {
+            name: "many".into(),
+            tier: Tier::Full,
+            description: "sixty gauges".into(),
+            status: "failed".into(),
+            checks,
+            not_selected: vec![],
+            run_seconds: [("veg".to_string(), 12.4)].into_iter().collect(),
+        }];
+        let md = summary_markdown(&cases);
+        let head: Vec<&str> = md.lines().take_while(|l| *l != "## Cases").collect();
+        assert!(head.len() <= 24, "{}", head.join("\n"));
+        assert!(md.contains("59 of 61 checks pass."), "{md}");
+        assert!(
+            md.contains("| many | full | failed | 59 of 61 | 1 | 12 |"),
+            "{md}"
+        );
+        assert!(md.contains("## Not passed (2)"), "{md}");
+        assert!(
+            head.iter()
+                .any(|l| l.starts_with("| many | height at gauge 7 | 1.0000 | 1.5000 | +50.0% |")),
+            "{md}"
+        );
+        assert!(
+            md.contains("run completed (solver: p \\| q at t = 1 s)"),
+            "{md}"
+        );
+        // every check is still listed below, each in one row of eight cells
+        let rows: Vec<&str> = md
+            .lines()
+            .skip_while(|l| *l != "## Every check")
+            .filter(|l| l.starts_with("| many |"))
+            .collect();
+        assert_eq!(rows.len(), 61);
+        for r in rows {
+            assert_eq!(r.matches(" | ").count(), 7, "{r}");
+        }
+    }
 }
