@@ -4,7 +4,7 @@
 //! the worked value of `docs/vegetation-theory.md` §2, limits and identities of the formulas, an energy balance integrated
 //! numerically from linear velocity profiles (not from the closed form), the Anderson & Smith
 //! cases' dispersion column, and each relation written out by hand from
-//! `empirical_cd_relations.csv`.
+//! `data/cd_relations/relations.csv`.
 
 use meadow::theory::cd::{luhar_nepf_effective_height, CdRelation, WaveVegConditions};
 use meadow::theory::vegetation::{
@@ -321,7 +321,7 @@ fn decay_validates_inputs_and_reports_height() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Cd relations, each written out from empirical_cd_relations.csv
+// Cd relations, each written out from data/cd_relations/relations.csv
 // ---------------------------------------------------------------------------------------------
 
 /// Linear quantities for the hand computations, written with exponentials rather than the

@@ -35,7 +35,7 @@
 //! The CSHORE ratio `l_v/h` in the Anderson & Smith and Garzon `Q` is *not* clipped at 1 (as coded
 //! in `VEGCDVAL`), whereas the canopy-top velocity uses `min(h, l_v)`; meadow follows the code.
 //! The Anderson & Smith range is DERIVED: `Q` of the 14 dense-canopy cases of
-//! `anderson_smith_2014_dense_flexible_cases.csv` (Hrms, Tz) spans 627 – 2614, and
+//! `data/anderson_smith_2014/cases.csv` (Hrms, Tz) spans 627 – 2614, and
 //! `Re_top` 542 – 2261; the relation was fitted to a larger set (63 cases) whose range is MISSING,
 //! so the warning is conservative.
 //!
@@ -234,7 +234,7 @@ impl CdRelation {
 
 fn no_range(r: CdRelation) -> String {
     format!(
-        "{}: its validity range is not stated in meadow's sources (empirical_cd_relations.csv); check that the conditions resemble the source data",
+        "{}: its validity range is not stated in meadow's sources (data/cd_relations/relations.csv); check that the conditions resemble the source data",
         r.name()
     )
 }
