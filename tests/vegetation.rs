@@ -172,6 +172,24 @@ fn added_mass_slows_the_whole_acceleration() {
     assert!((w / exact - 1.0).abs() < 0.005, "w = {w}, exact {exact}");
 }
 
+/// Runs the case `text` (quietly, in a temporary folder named `tag`) and returns the time means
+/// over 3 s to its end of its drag-power gauge `veg`: (on the particles, from the field).
+fn run_drag_power(text: &str, tag: &str) -> (f64, f64) {
+    let case = meadow::case::CaseFile::from_toml(text)
+        .unwrap()
+        .validate(tag)
+        .unwrap();
+    let dir = std::env::temp_dir().join(format!("meadow_{tag}"));
+    let opts = meadow::run::RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    meadow::run::run_case(&case, &dir, &opts).unwrap();
+    let pf = mean_drag_power(&dir, "veg", 3.0);
+    let _ = std::fs::remove_dir_all(&dir);
+    pf
+}
+
 /// Time-mean columns `name_particles` and `name_field` of a drag-power gauge over `[t0, ∞)`.
 fn mean_drag_power(dir: &std::path::Path, name: &str, t0: f64) -> (f64, f64) {
     let text = std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
@@ -244,17 +262,7 @@ fn thin_canopy_receives_the_drag_work_of_its_flow() {
             "#,
             hc = top * dp
         );
-        let case = meadow::case::CaseFile::from_toml(&text)
-            .unwrap()
-            .validate("thin_canopy")
-            .unwrap();
-        let dir = std::env::temp_dir().join(format!("meadow_thin_canopy_{top}"));
-        let opts = meadow::run::RunOptions {
-            quiet: true,
-            ..Default::default()
-        };
-        meadow::run::run_case(&case, &dir, &opts).unwrap();
-        let (p, f) = mean_drag_power(&dir, "veg", 3.0);
+        let (p, f) = run_drag_power(&text, &format!("thin_canopy_{top}"));
         eprintln!(
             "canopy {top} dp: drag power on particles {p:.4e} W/m, field {f:.4e} W/m, ratio {:.4}",
             p / f
@@ -264,7 +272,6 @@ fn thin_canopy_receives_the_drag_work_of_its_flow() {
             "canopy {top} dp: {p} vs {f}"
         );
         ratios.push(p / f);
-        let _ = std::fs::remove_dir_all(&dir);
     }
     assert!(
         (ratios[1] / ratios[0] - 1.0).abs() < 0.03,
@@ -313,18 +320,7 @@ fn flat_layer_drag_ratio(z0_dp: f64, cells: bool) -> f64 {
         z0 = z0_dp * dp,
         top = (z0_dp + 2.3) * dp
     );
-    let case = meadow::case::CaseFile::from_toml(&text)
-        .unwrap()
-        .validate("thin_layer")
-        .unwrap();
-    let dir = std::env::temp_dir().join(format!("meadow_thin_layer_{z0_dp}_{cells}"));
-    let opts = meadow::run::RunOptions {
-        quiet: true,
-        ..Default::default()
-    };
-    meadow::run::run_case(&case, &dir, &opts).unwrap();
-    let (p, f) = mean_drag_power(&dir, "veg", 3.0);
-    let _ = std::fs::remove_dir_all(&dir);
+    let (p, f) = run_drag_power(&text, &format!("thin_layer_{z0_dp}_{cells}"));
     eprintln!(
         "layer [{z0_dp}, {}) dp, cells {cells}: particles {p:.4e} W/m, field {f:.4e} W/m, ratio {:.4}",
         z0_dp + 2.3,

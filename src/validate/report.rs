@@ -30,6 +30,14 @@ fn error_text(k: &super::CheckResult) -> String {
     }
 }
 
+/// A check's note, if it has one, as ` (note)` for a table cell.
+fn note_text(k: &super::CheckResult) -> String {
+    k.note
+        .as_ref()
+        .map(|n| format!(" ({})", cell(n)))
+        .unwrap_or_default()
+}
+
 /// The markdown summary, one screen first: the count, a table of the cases (tier, status,
 /// checks passed, runs, solver seconds), then every check that did not pass; below them each
 /// case's description and the full table of checks (case, quantity, reference, meadow, error,
@@ -66,16 +74,12 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
         s.push_str("| case | quantity | reference | meadow | error | tolerance |\n");
         s.push_str("|---|---|---|---|---|---|\n");
         for (c, k) in failed {
-            let note = k
-                .note
-                .as_ref()
-                .map(|n| format!(" ({})", cell(n)))
-                .unwrap_or_default();
             let _ = writeln!(
                 s,
-                "| {} | {}{note} | {} | {} | {} | {} |",
+                "| {} | {}{} | {} | {} | {} | {} |",
                 c.name,
                 cell(&k.quantity),
+                note_text(k),
                 num(k.reference),
                 num(k.value),
                 error_text(k),
@@ -102,13 +106,7 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
             let pass = if k.pass {
                 "yes".to_string()
             } else {
-                format!(
-                    "**NO**{}",
-                    k.note
-                        .as_ref()
-                        .map(|n| format!(" ({})", cell(n)))
-                        .unwrap_or_default()
-                )
+                format!("**NO**{}", note_text(k))
             };
             let _ = writeln!(
                 s,
