@@ -386,7 +386,9 @@ pub fn decay_figure(
     let pad = 0.08 * (xmax - xmin).max(1e-3);
     let (a, b) = (xmin - pad, xmax + pad);
     let hmax = h.iter().cloned().fold(0.0, f64::max) * 1.12;
-    let hmin = h.iter().cloned().fold(f64::MAX, f64::min) * 0.85;
+    // The reference curve's end, too (a lab's β may damp far more than meadow's).
+    let h_ref_end = reference.map_or(f64::MAX, |(br, _)| h0 / (1.0 + br * (xmax - x0)));
+    let hmin = h.iter().cloned().fold(h_ref_end, f64::min).max(0.0) * 0.85;
     let root = BitMapBackend::new(path, (1000, 600)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut ch = ChartBuilder::on(&root)
@@ -424,7 +426,12 @@ pub fn decay_figure(
             BLACK.stroke_width(2),
         ))?
         .label(format!("{name}, beta = {br:.4} /m"))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
+        // Two short dashes, as the curve is drawn.
+        .legend(|(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (6, 0)], BLACK.stroke_width(2))
+                + PathElement::new(vec![(10, 0), (16, 0)], BLACK.stroke_width(2))
+        });
     }
     ch.draw_series(
         x.iter()

@@ -483,6 +483,21 @@ fn vars_of(rows: &[(Option<String>, Vars)], row: Option<&str>) -> Vars {
 }
 
 /// `decay_<run>.png` (`_2`, … for further checks of the same run) for every `decay_beta` check.
+/// The authors and year a check's source opens with (`"Luhar, Infantes & Nepf (2017) case H1
+/// (...)"` gives `"Luhar, Infantes & Nepf (2017)"`), for a legend; the whole source when it
+/// does not open so.
+fn source_author(source: &str) -> String {
+    let is_year = |t: &str| t.len() == 4 && t.bytes().all(|b| b.is_ascii_digit());
+    for (i, _) in source.match_indices('(') {
+        if let Some(j) = source[i..].find(')') {
+            if is_year(&source[i + 1..i + j]) {
+                return source[..i + j + 1].to_string();
+            }
+        }
+    }
+    source.to_string()
+}
+
 fn decay_figures(
     ctx: &Ctx,
     cfg: &CaseConfig,
@@ -503,13 +518,17 @@ fn decay_figures(
         ) else {
             continue;
         };
-        let theory = match &c.reference {
-            Some(rf @ Reference::Theory(t)) => ctx
-                .reference(rf, row, &vars_of(rows, row), rows)
+        // The check's reference, whatever it is (a closed form or a lab's fitted value), so that
+        // the figure shows what the fit is judged against.
+        let theory = c.reference.as_ref().and_then(|rf| {
+            let name = match rf {
+                Reference::Theory(t) => t.display_name().to_string(),
+                _ => source_author(&c.source),
+            };
+            ctx.reference(rf, row, &vars_of(rows, row), rows)
                 .ok()
-                .map(|b| (b, t.display_name())),
-            _ => None,
-        };
+                .map(|b| (b, name))
+        });
         let rn = run_name(run, row);
         let spans: Vec<(f64, f64)> = ctx.runs.get(&rn).map_or(Vec::new(), |r| {
             r.case
@@ -530,7 +549,7 @@ fn decay_figures(
             &xs,
             &hs,
             beta,
-            theory,
+            theory.as_ref().map(|(b, n)| (*b, n.as_str())),
             &spans,
         )?;
     }

@@ -38,8 +38,53 @@ fn note_text(k: &super::CheckResult) -> String {
         .unwrap_or_default()
 }
 
+/// A case's misses are folded into one row of the summary's head when at least this many share
+/// a [`stem`] and a tolerance.
+const FOLD_AT: usize = 4;
+
+/// A check's label with every run of digits (and the decimal points between them) replaced by
+/// `#`: the checks of one series (a ratio per gauge, a height per position) share it.
+fn stem(label: &str) -> String {
+    let mut out = String::with_capacity(label.len());
+    let mut chars = label.chars().peekable();
+    while let Some(ch) = chars.next() {
+        if ch.is_ascii_digit() {
+            while chars
+                .peek()
+                .is_some_and(|c| c.is_ascii_digit() || *c == '.')
+            {
+                chars.next();
+            }
+            out.push('#');
+        } else {
+            out.push(ch);
+        }
+    }
+    out
+}
+
+/// The misses grouped by case, stem and tolerance, in the order of each group's first miss.
+fn fold_misses<'a>(
+    failed: &[(&'a CaseReport, &'a super::CheckResult)],
+) -> Vec<Vec<(&'a CaseReport, &'a super::CheckResult)>> {
+    let mut groups: Vec<Vec<(&CaseReport, &super::CheckResult)>> = Vec::new();
+    for &(c, k) in failed {
+        let key = (c.name.as_str(), stem(&k.quantity), k.tolerance.as_str());
+        match groups.iter_mut().find(|g| {
+            let (gc, gk) = g[0];
+            (gc.name.as_str(), stem(&gk.quantity), gk.tolerance.as_str()) == key
+        }) {
+            Some(g) => g.push((c, k)),
+            None => groups.push(vec![(c, k)]),
+        }
+    }
+    groups
+}
+
 /// The markdown summary, one screen first: the count, a table of the cases (tier, status,
-/// checks passed, runs, solver seconds), then every check that did not pass; below them each
+/// checks passed, runs, solver seconds), then every check that did not pass (four or more misses
+/// of one case that differ only in their numbers folded into one row with the ranges of their
+/// reference, value and error); below them each
 /// case's description and the full table of checks (case, quantity, reference, meadow, error,
 /// tolerance, pass, source).
 pub fn summary_markdown(cases: &[CaseReport]) -> String {
@@ -73,17 +118,58 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
         let _ = writeln!(s, "\n## Not passed ({})\n", failed.len());
         s.push_str("| case | quantity | reference | meadow | error | tolerance |\n");
         s.push_str("|---|---|---|---|---|---|\n");
-        for (c, k) in failed {
+        for group in fold_misses(&failed) {
+            let (c, k) = group[0];
+            if group.len() < FOLD_AT {
+                for (c, k) in group {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {}{} | {} | {} | {} | {} |",
+                        c.name,
+                        cell(&k.quantity),
+                        note_text(k),
+                        num(k.reference),
+                        num(k.value),
+                        error_text(k),
+                        k.tolerance,
+                    );
+                }
+                continue;
+            }
+            let last = group[group.len() - 1].1;
+            let of_stem = c
+                .checks
+                .iter()
+                .filter(|x| stem(&x.quantity) == stem(&k.quantity) && x.tolerance == k.tolerance)
+                .count();
+            let sorted = |g: fn(&super::CheckResult) -> Option<f64>,
+                          f: fn(&super::CheckResult) -> String| {
+                let mut v: Vec<&super::CheckResult> = group.iter().map(|(_, k)| *k).collect();
+                v.sort_by(|a, b| g(a).partial_cmp(&g(b)).unwrap_or(std::cmp::Ordering::Equal));
+                let (lo, hi) = (f(v[0]), f(v[v.len() - 1]));
+                if lo == hi {
+                    lo
+                } else {
+                    format!("{lo} … {hi}")
+                }
+            };
             let _ = writeln!(
                 s,
-                "| {} | {}{} | {} | {} | {} | {} |",
+                "| {} | {} of {of_stem} checks \"{}\" … \"{}\" | {} | {} | {} | {} |",
                 c.name,
+                group.len(),
                 cell(&k.quantity),
-                note_text(k),
-                num(k.reference),
-                num(k.value),
-                error_text(k),
+                cell(&last.quantity),
+                sorted(|k| k.reference, |k| num(k.reference)),
+                sorted(|k| k.value, |k| num(k.value)),
+                sorted(|k| k.error, error_text),
                 k.tolerance,
+            );
+        }
+        if failed.len() > fold_misses(&failed).len() {
+            s.push_str(
+                "\n(Misses of one case that differ only in their numbers are folded into one row \
+                 when there are at least four; each is in the table of every check below.)\n",
             );
         }
     }
@@ -225,5 +311,60 @@ mod tests {
         for r in rows {
             assert_eq!(r.matches(" | ").count(), 7, "{r}");
         }
+    }
+
+    /// A series of misses (a height per gauge) takes one row of the head, with how many of the
+    /// series missed, its first and last label and the ranges of reference, value and error;
+    /// fewer than four stay one row each, and every miss is still in the table of every check.
+    #[test]
+    fn a_series_of_misses_folds_into_one_row() {
+        let mut checks: Vec<CheckResult> = (0..30).map(|i| check(i, i % 3 != 0)).collect();
+        for (i, k) in checks.iter_mut().enumerate() {
+            if !k.pass {
+                k.value = Some(1.2 + 0.01 * i as f64);
+                k.error = Some(0.2 + 0.01 * i as f64);
+            }
+        }
+        let mut other = check(99, false);
+        other.quantity = "decay coefficient".into();
+        checks.push(other);
+        let cases = vec![CaseReport {
+            name: "series".into(),
+            tier: Tier::Full,
+            description: "thirty gauges".into(),
+            status: "ok".into(),
+            checks,
+            not_selected: vec![],
+            run_seconds: [("veg".to_string(), 1.0)].into_iter().collect(),
+        }];
+        let md = summary_markdown(&cases);
+        let head: Vec<&str> = md.lines().take_while(|l| *l != "## Cases").collect();
+        assert!(md.contains("## Not passed (11)"), "{md}");
+        let folded: Vec<&&str> = head
+            .iter()
+            .filter(|l| l.starts_with("| series | 10 of 30 checks"))
+            .collect();
+        assert_eq!(folded.len(), 1, "{md}");
+        assert!(
+            folded[0].contains("\"height at gauge 0\" … \"height at gauge 27\"")
+                && folded[0].contains("| 1.0000 | 1.2000 … 1.4700 | +20.0% … +47.0% | ±10% |"),
+            "{}",
+            folded[0]
+        );
+        assert!(
+            head.iter()
+                .any(|l| l.starts_with("| series | decay coefficient | 1.0000 | 1.5000 |")),
+            "{md}"
+        );
+        assert!(
+            !head.iter().any(|l| l.contains("height at gauge 3 |")),
+            "{md}"
+        );
+        let rows = md
+            .lines()
+            .skip_while(|l| *l != "## Every check")
+            .filter(|l| l.contains("**NO**"))
+            .count();
+        assert_eq!(rows, 11);
     }
 }
