@@ -1233,3 +1233,46 @@ fn column_gauges_parse_and_read_rest() {
         "column gauge at rest {c1}"
     );
 }
+
+/// The case files of `docs/studies/` parse and validate (a study's README runs them by name),
+/// and the canopy-velocity probes sit where the study says: above the bed by the stated
+/// multiples of dp, inside the water.
+#[test]
+fn study_cases_validate() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/studies");
+    let mut n = 0;
+    for study in std::fs::read_dir(&dir).unwrap() {
+        let study = study.unwrap().path();
+        for f in std::fs::read_dir(&study).unwrap() {
+            let f = f.unwrap().path();
+            if f.extension().is_some_and(|e| e == "toml") {
+                let text = std::fs::read_to_string(&f).unwrap();
+                let c = CaseFile::from_toml(&text)
+                    .unwrap_or_else(|e| panic!("{}: {e}", f.display()))
+                    .validate("study")
+                    .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+                let dp = c.particles.dp;
+                for g in c.gauges.iter().filter(|g| g.name.starts_with('u')) {
+                    // name u<x>_<multiple of dp, 'p' for the point>
+                    let q: f64 = g
+                        .name
+                        .split('_')
+                        .nth(1)
+                        .unwrap()
+                        .replace('p', ".")
+                        .parse()
+                        .unwrap();
+                    let above_bed = g.z + c.flume.local_depth(g.x);
+                    assert!(
+                        (above_bed - q * dp).abs() < 1e-5,
+                        "{}: {} is {above_bed} m above the bed, not {q} dp",
+                        f.display(),
+                        g.name
+                    );
+                }
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 2, "{n} study case files");
+}
