@@ -1276,3 +1276,32 @@ fn study_cases_validate() {
     }
     assert!(n >= 2, "{n} study case files");
 }
+
+/// The wall defaults are those `NumericsFile`'s doc chose on the bare-flume scan: mDBC with free
+/// slip when nothing is written, and free slip when only `slip` is written; `dbc` walls stay
+/// no-slip and refuse `free-slip` with an error naming the field. (Until 2026-12-22 the slip was
+/// resolved from the written `boundary`, so an unwritten one gave mDBC walls with no slip.)
+#[test]
+fn unwritten_walls_are_mdbc_with_free_slip() {
+    use meadow::case::flume::{BoundaryModel, NumericsFile, Slip};
+    let resolve = |text: &str| toml::from_str::<NumericsFile>(text).unwrap().validate();
+    let d = resolve("").unwrap();
+    assert_eq!(
+        (d.boundary, d.slip, d.coefh),
+        (BoundaryModel::Mdbc, Slip::FreeSlip, 2.0)
+    );
+    assert_eq!(
+        resolve("slip = \"free-slip\"").unwrap().slip,
+        Slip::FreeSlip
+    );
+    assert_eq!(resolve("slip = \"no-slip\"").unwrap().slip, Slip::NoSlip);
+    let dbc = resolve("boundary = \"dbc\"").unwrap();
+    assert_eq!((dbc.boundary, dbc.slip), (BoundaryModel::Dbc, Slip::NoSlip));
+    let e = resolve("boundary = \"dbc\"\nslip = \"free-slip\"")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("numerics.slip") && e.contains("free-slip"),
+        "{e}"
+    );
+}

@@ -527,9 +527,12 @@ impl NumericsFile {
                 Some(0.0) => 0.0,
                 Some(t) => check_range("numerics.diffusion_surface", t, 1.0, 2.0, "(or 0: off)")?,
             },
-            slip: match (self.boundary, self.slip) {
-                (Some(BoundaryModel::Mdbc), s) => s.unwrap_or(Slip::FreeSlip),
-                (_, Some(Slip::FreeSlip)) => {
+            // On the resolved wall model, not the written one: an unwritten `boundary` is mDBC
+            // and takes mDBC's default slip (until 2026-12-22 it resolved to no-slip, so every
+            // run of a case that did not write `boundary = "mdbc"` had no-slip walls).
+            slip: match (self.boundary.unwrap_or(BoundaryModel::Mdbc), self.slip) {
+                (BoundaryModel::Mdbc, s) => s.unwrap_or(Slip::FreeSlip),
+                (BoundaryModel::Dbc, Some(Slip::FreeSlip)) => {
                     return Err(CaseError::new(
                         "numerics.slip",
                         "free-slip",
