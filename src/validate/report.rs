@@ -118,7 +118,9 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
         let _ = writeln!(s, "\n## Not passed ({})\n", failed.len());
         s.push_str("| case | quantity | reference | meadow | error | tolerance |\n");
         s.push_str("|---|---|---|---|---|---|\n");
-        for group in fold_misses(&failed) {
+        let groups = fold_misses(&failed);
+        let folded = groups.iter().any(|g| g.len() >= FOLD_AT);
+        for group in groups {
             let (c, k) = group[0];
             if group.len() < FOLD_AT {
                 for (c, k) in group {
@@ -155,18 +157,19 @@ pub fn summary_markdown(cases: &[CaseReport]) -> String {
             };
             let _ = writeln!(
                 s,
-                "| {} | {} of {of_stem} checks \"{}\" … \"{}\" | {} | {} | {} | {} |",
+                "| {} | {} of {of_stem} checks \"{}\" … \"{}\"{} | {} | {} | {} | {} |",
                 c.name,
                 group.len(),
                 cell(&k.quantity),
                 cell(&last.quantity),
+                note_text(k),
                 sorted(|k| k.reference, |k| num(k.reference)),
                 sorted(|k| k.value, |k| num(k.value)),
                 sorted(|k| k.error, error_text),
                 k.tolerance,
             );
         }
-        if failed.len() > fold_misses(&failed).len() {
+        if folded {
             s.push_str(
                 "\n(Misses of one case that differ only in their numbers are folded into one row \
                  when there are at least four; each is in the table of every check below.)\n",
@@ -267,6 +270,19 @@ mod tests {
         }
     }
 
+    /// A full-tier case `name` of one run (`veg`, `secs` solver seconds) with these checks.
+    fn one_case(name: &str, status: &str, checks: Vec<CheckResult>, secs: f64) -> CaseReport {
+        CaseReport {
+            name: name.into(),
+            tier: Tier::Full,
+            description: format!("{} checks", checks.len()),
+            status: status.into(),
+            checks,
+            not_selected: vec![],
+            run_seconds: [("veg".to_string(), secs)].into_iter().collect(),
+        }
+    }
+
     /// The part above the case descriptions fits a 24-line screen however many checks a case
     /// has: the count, one row per case, and the checks that did not pass (here one of 60 and
     /// a failed run); a run's error quoted in a table cannot break it.
@@ -274,15 +290,7 @@ mod tests {
     fn the_summary_opens_with_a_screen_of_cases_and_misses() {
         let mut checks: Vec<CheckResult> = (0..60).map(|i| check(i, i != 7)).collect();
         checks.push(CheckResult::failed_run("solver: p | q\nat t = 1 s"));
-        let cases = vec![CaseReport {
-            name: "many".into(),
-            tier: Tier::Full,
-            description: "sixty gauges".into(),
-            status: "failed".into(),
-            checks,
-            not_selected: vec![],
-            run_seconds: [("veg".to_string(), 12.4)].into_iter().collect(),
-        }];
+        let cases = vec![one_case("many", "failed", checks, 12.4)];
         let md = summary_markdown(&cases);
         let head: Vec<&str> = md.lines().take_while(|l| *l != "## Cases").collect();
         assert!(head.len() <= 24, "{}", head.join("\n"));
@@ -292,6 +300,18 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("## Not passed (2)"), "{md}");
+        // two misses of one series stay two rows, and the head says nothing of folding
+        let pair = summary_markdown(&[one_case(
+            "pair",
+            "ok",
+            vec![check(1, false), check(2, false)],
+            1.0,
+        )]);
+        assert!(pair.contains("| pair | height at gauge 2 |"), "{pair}");
+        assert!(
+            !pair.contains("are folded into one row"),
+            "nothing folded: {pair}"
+        );
         assert!(
             head.iter()
                 .any(|l| l.starts_with("| many | height at gauge 7 | 1.0000 | 1.5000 | +50.0% |")),
@@ -328,15 +348,7 @@ mod tests {
         let mut other = check(99, false);
         other.quantity = "decay coefficient".into();
         checks.push(other);
-        let cases = vec![CaseReport {
-            name: "series".into(),
-            tier: Tier::Full,
-            description: "thirty gauges".into(),
-            status: "ok".into(),
-            checks,
-            not_selected: vec![],
-            run_seconds: [("veg".to_string(), 1.0)].into_iter().collect(),
-        }];
+        let cases = vec![one_case("series", "ok", checks, 1.0)];
         let md = summary_markdown(&cases);
         let head: Vec<&str> = md.lines().take_while(|l| *l != "## Cases").collect();
         assert!(md.contains("## Not passed (11)"), "{md}");
