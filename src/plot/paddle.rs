@@ -92,7 +92,12 @@ fn spectra(area: &DrawingArea<BitMapBackend, Shift>, fig: &PaddleFigure) -> anyh
         ShapeStyle::from(&RED).stroke_width(2),
     ))?
     .label("target spectrum")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    .legend(|(x, y)| {
+        PathElement::new(
+            vec![(x, y), (x + 20, y)],
+            ShapeStyle::from(&RED).stroke_width(2),
+        )
+    });
     ch.configure_series_labels()
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)

@@ -184,7 +184,7 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
             BLACK.stroke_width(2),
         ))?
         .label(t.label.clone())
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK.stroke_width(2)));
     }
     legend(&mut ch)?;
     // The same curves on a log axis; values below its floor are drawn on the floor.
@@ -417,7 +417,7 @@ pub fn decay_figure(
     };
     ch.draw_series(LineSeries::new(curve(beta), colour(0).stroke_width(2)))?
         .label(format!("fit to meadow, beta = {beta:.4} /m"))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(0)));
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], colour(0).stroke_width(2)));
     if let Some((br, name)) = reference {
         ch.draw_series(DashedLineSeries::new(
             curve(br),
