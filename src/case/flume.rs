@@ -475,6 +475,10 @@ impl Default for Numerics {
 impl NumericsFile {
     /// Check the numerical parameters.
     pub fn validate(&self) -> Result<Numerics, CaseError> {
+        // The wall model resolved once: the slip's default and its check follow this value, not
+        // the written one (until 2026-12-22 they read the written one, so an unwritten
+        // `boundary`, i.e. mDBC, had no-slip walls).
+        let boundary = self.boundary.unwrap_or(BoundaryModel::Mdbc);
         Ok(Numerics {
             coefh: check_range("numerics.coefh", self.coefh.unwrap_or(2.0), 0.5, 3.0, "")?,
             coefsound: check_range(
@@ -505,7 +509,7 @@ impl NumericsFile {
                 .ccsph_min_det
                 .map(|d| check_range("numerics.ccsph_min_det", d, 0.0, 1.0, ""))
                 .transpose()?,
-            boundary: self.boundary.unwrap_or(BoundaryModel::Mdbc),
+            boundary,
             canopy_cells: self.canopy_cells.unwrap_or(true),
             shifting: check_range(
                 "numerics.shifting",
@@ -527,10 +531,7 @@ impl NumericsFile {
                 Some(0.0) => 0.0,
                 Some(t) => check_range("numerics.diffusion_surface", t, 1.0, 2.0, "(or 0: off)")?,
             },
-            // On the resolved wall model, not the written one: an unwritten `boundary` is mDBC
-            // and takes mDBC's default slip (until 2026-12-22 it resolved to no-slip, so every
-            // run of a case that did not write `boundary = "mdbc"` had no-slip walls).
-            slip: match (self.boundary.unwrap_or(BoundaryModel::Mdbc), self.slip) {
+            slip: match (boundary, self.slip) {
                 (BoundaryModel::Mdbc, s) => s.unwrap_or(Slip::FreeSlip),
                 (BoundaryModel::Dbc, Some(Slip::FreeSlip)) => {
                     return Err(CaseError::new(
