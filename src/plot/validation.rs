@@ -521,10 +521,16 @@ pub fn predicted_vs_reference(
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(lo..hi, lo..hi)?;
-        ch.configure_mesh()
-            .x_desc(format!("reference: {axis}"))
-            .y_desc(format!("meadow: {axis}"))
-            .draw()?;
+        // Plotters' own tick labels round values below 1e-3 to "0.0" (a long-wave variance is
+        // ~1e-7 m²): such an axis is labelled in scientific notation.
+        let tiny = |v: &f64| format!("{v:.2e}");
+        let mut mesh = ch.configure_mesh();
+        mesh.x_desc(format!("reference: {axis}"))
+            .y_desc(format!("meadow: {axis}"));
+        if hi.abs().max(lo.abs()) < 1e-3 {
+            mesh.x_label_formatter(&tiny).y_label_formatter(&tiny);
+        }
+        mesh.draw()?;
         ch.draw_series(LineSeries::new(vec![(lo, lo), (hi, hi)], BLACK))?
             .label("1:1")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK));
@@ -565,8 +571,16 @@ pub fn predicted_vs_reference(
             .label(format!("fail ({})", failed.len()))
             .legend(move |(x, y)| Cross::new((x + 7, y), 5, bad.stroke_width(2)));
         }
+        // The legend goes in the corner the points leave free: above the 1:1 line (meadow high)
+        // they crowd the upper left, below it the lower right.
+        let high = mine.iter().filter(|p| p.value > p.reference).count();
+        let corner = if 2 * high > mine.len() {
+            SeriesLabelPosition::LowerRight
+        } else {
+            SeriesLabelPosition::UpperLeft
+        };
         ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(corner)
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()?;
