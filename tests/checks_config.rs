@@ -409,6 +409,98 @@ source = "data/t.csv"
     assert_eq!(r.checks[7].tolerance, "≥ 0.06");
 }
 
+/// `height = "spectral_hrms"` is √(8 m0): for a sine of height H that is H, the same as its
+/// zero-down-crossing Hrms, so a decay fit and an attenuation read with it equal the ones read
+/// with `hrms` and the heights the records were made with (1 − 0.06/0.1 = 0.4).
+#[test]
+fn spectral_hrms_of_a_sine_is_its_height() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = folder(
+        tmp.path(),
+        r#"
+[analysis]
+t_start = 0.0
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "decay_beta", run = "r", gauges = ["a", "b", "c"], height = "spectral_hrms" }
+reference = { measured = { kind = "decay_beta", run = "r", gauges = ["a", "b", "c"], height = "hrms" } }
+tolerance = { quick = { rel = 1e-9 } }
+source = "zero-down-crossing Hrms of a sine = its height"
+[[checks]]
+quantity = { kind = "attenuation", run = "r", from = "a", to = "c", height = "spectral_hrms" }
+reference = { value = 0.4 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "the record's heights"
+[[runs]]
+name = "v"
+[runs.set]
+vegetation = [{ x_start = 2.0, x_end = 6.0, height = 0.2, n = 1000.0, b = 0.01, cd = 1.0 }]
+[[checks]]
+label = "M&L spectral"
+quantity = { kind = "hrms", run = "v", at = "a" }
+reference = { theory = { name = "mendez_losada", run = "v", at = "a", height = "spectral_hrms" } }
+tolerance = { quick = { rel = 100.0 } }
+source = "Mendez & Losada with H0 = sqrt(8 m0)"
+[[checks]]
+label = "M&L crossing"
+quantity = { kind = "hrms", run = "v", at = "a" }
+reference = { theory = { name = "mendez_losada", run = "v", at = "a", height = "hrms" } }
+tolerance = { quick = { rel = 100.0 } }
+source = "Mendez & Losada with the zero-crossing H0"
+"#,
+    );
+    let runner = |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| {
+        write_sines(toml, out, &table_height);
+        Ok(())
+    };
+    let r = validate::run_case_dir(&dir, &opts(tmp.path(), &runner)).unwrap();
+    assert_eq!(r.checks.len(), 4, "{:?}", r.checks);
+    for c in &r.checks {
+        assert!(c.pass, "{c:?}");
+    }
+    assert!(r.checks[0].value.unwrap() > 0.0, "{:?}", r.checks[0]);
+    // Mendez & Losada's beta is proportional to H0: the same with either Hrms of a sine (the
+    // Welch band holds the whole line: 1e-6), and not the sqrt(2) of an Hm0.
+    let (spectral, crossing) = (
+        r.checks[2].reference.unwrap(),
+        r.checks[3].reference.unwrap(),
+    );
+    assert!(crossing > 0.0);
+    assert!(
+        (spectral / crossing - 1.0).abs() < 1e-6,
+        "{spectral} vs {crossing}"
+    );
+}
+
+/// The H0 of Dalrymple's and Mendez & Losada's decay is a wave height or an Hrms: `hm0`
+/// (√2 Hrms) is a load error naming the theory and the allowed heights.
+#[test]
+fn vegetation_theories_refuse_hm0_as_their_height() {
+    for (name, allowed) in [
+        ("dalrymple", "`spectral_hrms`"),
+        ("mendez_losada", "`spectral_hrms`"),
+    ] {
+        let checks = format!(
+            "[[runs]]\nname = \"r\"\n[[checks]]\nlabel = \"the check\"\n\
+             quantity = {{ kind = \"decay_beta\", run = \"r\", gauges = [\"a\", \"b\", \"c\"] }}\n\
+             reference = {{ theory = {{ name = \"{name}\", run = \"r\", at = \"a\", height = \"hm0\" }} }}\n\
+             tolerance = {{ quick = {{ rel = 0.1 }} }}\nsource = \"test\"\n"
+        );
+        let e = load_error(&checks);
+        assert_names(
+            &e,
+            &[
+                "checks.toml",
+                "check 1 `the check`",
+                name,
+                "not `hm0`",
+                allowed,
+            ],
+        );
+    }
+}
+
 /// With a series, a check bound to a row (`row = "{id}"` in a `for_each` check) is evaluated on
 /// that row only; a `--case NAME:ROW` selection that leaves its row out lists it as not
 /// selected (and a bound row outside a tier's rows is a load error).

@@ -1150,6 +1150,12 @@ impl Scope<'_> {
                 patch,
                 height,
             } => {
+                // Dalrymple's H is the regular wave's height; Hm0 = 4√m0 of a sinusoid is √2 H.
+                if *height == Height::Hm0 {
+                    return Err("dalrymple: `height` must be `hrms`, `spectral_hrms` or \
+                                `incident` (Dalrymple's H is the wave's height), not `hm0`"
+                        .into());
+                }
                 let at = self.h0_at(run, at, *patch, *height)?;
                 Theory::Dalrymple {
                     run: run.clone(),
@@ -1165,10 +1171,12 @@ impl Scope<'_> {
                 patch,
                 height,
             } => {
-                if *height == Height::Hm0 {
-                    return Err(
-                        "dalrymple_stream: `height` must be `incident` or `hrms`, not `hm0`".into(),
-                    );
+                if matches!(height, Height::Hm0 | Height::SpectralHrms) {
+                    return Err(format!(
+                        "dalrymple_stream: `height` must be `incident` or `hrms` (a crest-to-trough \
+                         height of the regular wave), not `{}`",
+                        if *height == Height::Hm0 { "hm0" } else { "spectral_hrms" }
+                    ));
                 }
                 let at = self.h0_at(run, at, *patch, *height)?;
                 Theory::DalrympleStream {
@@ -1185,6 +1193,12 @@ impl Scope<'_> {
                 patch,
                 height,
             } => {
+                // Mendez & Losada's H0 is an Hrms (their E = ρ g Hrms²/8).
+                if *height == Height::Hm0 {
+                    return Err("mendez_losada: `height` must be `hrms` or `spectral_hrms` \
+                                (Mendez & Losada's H0 is an Hrms), not `hm0`"
+                        .into());
+                }
                 let at = self.h0_at(run, at, *patch, *height)?;
                 Theory::MendezLosada {
                     run: run.clone(),

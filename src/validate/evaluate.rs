@@ -133,6 +133,12 @@ impl Ctx<'_> {
         stats(&self.spectrum(r, gauge)?, Some(lo), Some(hi)).map(|s| s.hm0)
     }
 
+    /// Spectral Hrms = √(8 m0) = Hm0/√2 of `gauge` over the analysis window and band
+    /// ([`Height::SpectralHrms`]).
+    pub fn spectral_hrms(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
+        Ok(self.hm0(r, gauge)? / std::f64::consts::SQRT_2)
+    }
+
     /// Zero-down-crossing statistics of `gauge` over the analysis window.
     pub fn crossings(
         &self,
@@ -157,6 +163,7 @@ impl Ctx<'_> {
         match h {
             Height::Hrms => self.hrms(r, gauge),
             Height::Hm0 => self.hm0(r, gauge),
+            Height::SpectralHrms => self.spectral_hrms(r, gauge),
             Height::Incident => self.incident_height(r, gauge),
         }
     }

@@ -141,6 +141,8 @@ pub enum Measure {
     Hm0,
     /// Zero-down-crossing Hrms.
     Hrms,
+    /// Spectral Hrms = √(8 m0) over the analysis band.
+    SpectralHrms,
     /// Zero-down-crossing H1/3.
     H13,
     /// Second-harmonic amplitude a₂ of a regular wave (not a height, but read at the gauges
@@ -161,6 +163,7 @@ impl Measure {
                 match height {
                     super::quantity::Height::Hrms => Measure::Hrms,
                     super::quantity::Height::Hm0 => Measure::Hm0,
+                    super::quantity::Height::SpectralHrms => Measure::SpectralHrms,
                     super::quantity::Height::Incident => return None,
                 }
             }
@@ -173,6 +176,7 @@ impl Measure {
             Measure::H1 => Ok(2.0 * ctx.harmonic(r, gauge, 1)?),
             Measure::Hm0 => ctx.hm0(r, gauge),
             Measure::Hrms => ctx.hrms(r, gauge),
+            Measure::SpectralHrms => ctx.spectral_hrms(r, gauge),
             Measure::H13 => ctx.h13(r, gauge),
             Measure::A2 => ctx.harmonic(r, gauge, 2),
         }
@@ -184,6 +188,7 @@ impl Measure {
             Measure::H1 => "first-harmonic height H1 = 2a1 [m]",
             Measure::Hm0 => "Hm0 over the band [m]",
             Measure::Hrms => "zero-down-crossing Hrms [m]",
+            Measure::SpectralHrms => "spectral Hrms = sqrt(8 m0) over the band [m]",
             Measure::H13 => "zero-down-crossing H1/3 [m]",
             Measure::A2 => "second-harmonic amplitude a2 [m]",
         }
@@ -195,6 +200,7 @@ impl Measure {
             Measure::H1 => "h1",
             Measure::Hm0 => "hm0",
             Measure::Hrms => "hrms",
+            Measure::SpectralHrms => "hrms_m0",
             Measure::H13 => "h13",
             Measure::A2 => "a2",
         }

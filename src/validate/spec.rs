@@ -311,6 +311,14 @@ pub enum Height {
     Hrms,
     /// Spectral Hm0 = 4√m0.
     Hm0,
+    /// Spectral Hrms = √(8 m0) = Hm0/√2 over the analysis band: the Hrms of a Rayleigh sea with
+    /// the record's variance, so `E = ρ g Hrms²/8` is the measured energy exactly. This is the
+    /// Hrms of the energy-balance models (Mendez & Losada 2004, whose E = ρ g Hrms²/8;
+    /// CSHORE's `Hrms = √8 σ_η`, Kobayashi et al. 2007) and, unlike the zero-crossing Hrms of a
+    /// record of a few tens of waves, does not change when dispersion reshuffles the waves'
+    /// phases between two gauges. Serialised `spectral_hrms`.
+    #[serde(rename = "spectral_hrms")]
+    SpectralHrms,
     /// Regular waves only: the incident wave's height `2|Z_I|` at the fundamental, separated
     /// from the reflected one by least squares over the gauge's array in `[analysis.arrays]`
     /// ([`crate::analysis::reflection::separate_regular`]; Mansard & Funke 1980).
