@@ -1151,11 +1151,12 @@ impl Scope<'_> {
                 height,
             } => {
                 // Dalrymple's H is the regular wave's height; Hm0 = 4√m0 of a sinusoid is √2 H.
-                if *height == Height::Hm0 {
-                    return Err("dalrymple: `height` must be `hrms`, `spectral_hrms` or \
-                                `incident` (Dalrymple's H is the wave's height), not `hm0`"
-                        .into());
-                }
+                theory_height(
+                    "dalrymple",
+                    *height,
+                    &[Height::Hrms, Height::SpectralHrms, Height::Incident],
+                    "Dalrymple's H is the wave's height",
+                )?;
                 let at = self.h0_at(run, at, *patch, *height)?;
                 Theory::Dalrymple {
                     run: run.clone(),
@@ -1171,13 +1172,12 @@ impl Scope<'_> {
                 patch,
                 height,
             } => {
-                if matches!(height, Height::Hm0 | Height::SpectralHrms) {
-                    return Err(format!(
-                        "dalrymple_stream: `height` must be `incident` or `hrms` (a crest-to-trough \
-                         height of the regular wave), not `{}`",
-                        if *height == Height::Hm0 { "hm0" } else { "spectral_hrms" }
-                    ));
-                }
+                theory_height(
+                    "dalrymple_stream",
+                    *height,
+                    &[Height::Incident, Height::Hrms],
+                    "a crest-to-trough height of the regular wave",
+                )?;
                 let at = self.h0_at(run, at, *patch, *height)?;
                 Theory::DalrympleStream {
                     gauges: self.gauges(run, gauges)?,
@@ -1194,11 +1194,12 @@ impl Scope<'_> {
                 height,
             } => {
                 // Mendez & Losada's H0 is an Hrms (their E = ρ g Hrms²/8).
-                if *height == Height::Hm0 {
-                    return Err("mendez_losada: `height` must be `hrms` or `spectral_hrms` \
-                                (Mendez & Losada's H0 is an Hrms), not `hm0`"
-                        .into());
-                }
+                theory_height(
+                    "mendez_losada",
+                    *height,
+                    &[Height::Hrms, Height::SpectralHrms],
+                    "Mendez & Losada's H0 is an Hrms",
+                )?;
                 let at = self.h0_at(run, at, *patch, *height)?;
                 Theory::MendezLosada {
                     run: run.clone(),
@@ -1481,6 +1482,20 @@ impl Scope<'_> {
         }
         Ok(())
     }
+}
+
+/// A closed-form theory's H0 must be one of the heights it is defined for: the error names the
+/// theory, the allowed `height` values, why, and the value given.
+fn theory_height(theory: &str, h: Height, allowed: &[Height], why: &str) -> Result<(), String> {
+    if allowed.contains(&h) {
+        return Ok(());
+    }
+    let names: Vec<String> = allowed.iter().map(|a| format!("`{}`", a.name())).collect();
+    Err(format!(
+        "{theory}: `height` must be one of {} ({why}), not `{}`",
+        names.join(", "),
+        h.name()
+    ))
 }
 
 #[cfg(test)]

@@ -200,7 +200,7 @@ impl Measure {
             Measure::H1 => "h1",
             Measure::Hm0 => "hm0",
             Measure::Hrms => "hrms",
-            Measure::SpectralHrms => "hrms_m0",
+            Measure::SpectralHrms => "spectral_hrms",
             Measure::H13 => "h13",
             Measure::A2 => "a2",
         }

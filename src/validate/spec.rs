@@ -325,6 +325,18 @@ pub enum Height {
     Incident,
 }
 
+impl Height {
+    /// The name a `checks.toml` writes (`height = "…"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Height::Hrms => "hrms",
+            Height::Hm0 => "hm0",
+            Height::SpectralHrms => "spectral_hrms",
+            Height::Incident => "incident",
+        }
+    }
+}
+
 /// Which bound long wave the free long-wave quantities subtract.
 #[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
