@@ -143,16 +143,16 @@ fn hydrostatic_tank_settles_to_rho_g_z() {
     hydrostatic(&num, 3);
 }
 
-/// The same tank and numerics with the pair terms in `f32` (`pair_precision = "f32"`): the
-/// hydrostatic pressure to 2 % as well (`f32` rounds a pair's pressure term to ~10⁻⁷ of it; the
-/// sum over a support keeps ρ0 g z).
+/// The same tank and numerics with the pair terms in `f64` (`pair_precision = "f64"`; the
+/// default `f32` rounds a pair's pressure term to ~10⁻⁷ of it, and the tests above run it): the
+/// hydrostatic pressure to 2 % as well.
 #[test]
-fn hydrostatic_tank_settles_with_f32_pair_terms() {
+fn hydrostatic_tank_settles_with_f64_pair_terms() {
     let num = Numerics {
         boundary: BoundaryModel::Dbc,
         slip: Slip::NoSlip,
         coefh: 1.5,
-        pair_precision: meadow::case::flume::PairPrecision::F32,
+        pair_precision: meadow::case::flume::PairPrecision::F64,
         ..Numerics::default()
     };
     hydrostatic(&num, 3);
@@ -456,6 +456,7 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
 fn f32_pair_terms_are_bitwise_reproducible_and_follow_the_f64_flow() {
     for boundary in ["mdbc", "dbc"] {
         let mut f64_case = small_wave_case(1.0);
+        f64_case.numerics.pair_precision = meadow::case::flume::PairPrecision::F64;
         f64_case.numerics.boundary = if boundary == "dbc" {
             meadow::case::flume::BoundaryModel::Dbc
         } else {
@@ -524,13 +525,13 @@ fn run_and_resume(case: &meadow::case::Case) -> (meadow::run::RunSummary, Vec<u8
     (s, full, again)
 }
 
-/// A run with `f32` pair terms resumed from its checkpoint at 0.36 s (1 thread after 2) ends
-/// with byte for byte the gauges of the uninterrupted run: the `f32` copies are remade from the
-/// checkpointed `f64` state.
+/// A run with `f64` pair terms (the default is `f32`, whose resume the next test checks)
+/// resumed from its checkpoint at 0.36 s (1 thread after 2) ends with byte for byte the gauges
+/// of the uninterrupted run.
 #[test]
-fn f32_resume_equals_uninterrupted_run() {
+fn f64_resume_equals_uninterrupted_run() {
     let mut case = small_wave_case(0.6);
-    case.numerics.pair_precision = meadow::case::flume::PairPrecision::F32;
+    case.numerics.pair_precision = meadow::case::flume::PairPrecision::F64;
     let (_, full, again) = run_and_resume(&case);
     assert_eq!(full, again);
 }
@@ -1100,20 +1101,27 @@ fn canopy_outline_follows_the_bed() {
 /// absorption the piston re-reflects it and the wave travelling away from the piston, separated
 /// at three gauges (1.0, 1.6, 2.3 m; Mansard & Funke 1980 least squares at the fundamental),
 /// builds up past 1.5 H within 20 s; with `[wavemaker.absorption]` (Schäffer & Klopman 2000,
-/// linear shallow-water form) the piston takes the returning wave in, and the incident height stays
-/// at the target: within 15 % of H (the flume's own loss at this resolution included) and steady
-/// to 5 % between 10–15 s and 15–20 s, while the reflected one is the wall's (Kr > 0.75).
-/// Default c0 (20 √(g h)); the two runs side by side, one thread each. At 10 √(g h), the
-/// validation cases' value, the correction stroke passes its default limit 0.2 h at 18.3 s, and
-/// with the limit at 0.1 m the absorbed incident wave reads −13.7 % (10–15 s) and −15.4 %
-/// (15–20 s), Kr 0.95–0.98 (not yet understood; no validation case uses absorption).
+/// linear shallow-water form, answered through the probe-to-piston lag of
+/// `crate::wavemaker::absorption`) the piston takes the returning wave in: the incident height,
+/// averaged over 10–25 s, is within 6 % of that of the same wave in a flume that sends nothing
+/// back (12 m, damping zone from 7.5 m, no absorption; Kr < 0.1), and steady to 5 % from one
+/// 5 s window to the next, while the reflected one is the wall's (Kr > 0.75). The reference run
+/// carries the flume's own loss, so the comparison is of the absorber alone. The 6 % are its
+/// stated errors: 1.9 % of the incoming wave sent back again (the shallow-water loop's closed
+/// form at ωτ_p = 0.38) and the SWL probe's over-reading of flowing waves, 2.5–4.6 % at these
+/// resolutions (`crate::case::gauges::GaugeKind::Elevation`), which the controller takes off the
+/// generated wave as if it were an incoming one. Measured 2026-12-24: −3.8 % with the lag
+/// (−5.8, −1.0, −4.5 % in the three windows), −13 % (−14, −12 % over 10–20 s) with the
+/// controller that answered the probe at once (it met the earlier bar, 15 % of H, only because
+/// that bar included the flume's loss; the reference flume loses 1.5–4 % of H here). Default c0
+/// (20 √(g h)); the three runs side by side, one thread each.
 #[test]
 fn absorbing_piston_takes_in_the_returning_wave() {
-    let run = |absorb: bool| {
+    let run = |absorb: bool, flume: &str| {
         let text = format!(
             r#"
             [flume]
-            length = 4.5
+            {flume}
             depth = 0.3
             [particles]
             dp = 0.03
@@ -1135,7 +1143,7 @@ fn absorbing_piston_takes_in_the_returning_wave() {
             [output]
             gauge_interval = 0.02
             [run]
-            duration = 20.0
+            duration = 25.0
             "#,
             if absorb { "[wavemaker.absorption]" } else { "" }
         );
@@ -1153,7 +1161,7 @@ fn absorbing_piston_takes_in_the_returning_wave() {
         run_case(&case, dir.path(), &opts).unwrap();
         let ts =
             meadow::io::timeseries::read_csv(&dir.path().join("gauges.csv"), None, None).unwrap();
-        [10.0, 15.0]
+        [10.0, 15.0, 20.0]
             .iter()
             .map(|&t0| {
                 let idx: Vec<usize> = (0..ts.t.len())
@@ -1176,19 +1184,35 @@ fn absorbing_piston_takes_in_the_returning_wave() {
             .collect::<Vec<_>>()
     };
     let h = 0.02;
-    // The two runs side by side, one thread each (runs are bitwise the same on any thread count).
-    let (on, off) = std::thread::scope(|s| {
-        let on = s.spawn(|| run(true));
-        let off = s.spawn(|| run(false));
-        (on.join().unwrap(), off.join().unwrap())
+    let wall = "length = 4.5";
+    let open = "length = 12.0\n            damping = { x_start = 7.5 }";
+    // The three runs side by side, one thread each (runs are bitwise the same on any thread
+    // count).
+    let (on, off, free) = std::thread::scope(|s| {
+        let on = s.spawn(|| run(true, wall));
+        let off = s.spawn(|| run(false, wall));
+        let free = s.spawn(|| run(false, open));
+        (
+            on.join().unwrap(),
+            off.join().unwrap(),
+            free.join().unwrap(),
+        )
     });
-    eprintln!("absorbing: H_I, Kr = {on:?}; plain: {off:?}");
+    eprintln!("absorbing: H_I, Kr = {on:?}; plain: {off:?}; no reflection: {free:?}");
     assert!(off[1].0 > 1.5 * h, "without absorption H_I = {}", off[1].0);
-    for &(hi, kr) in &on {
-        assert!((hi / h - 1.0).abs() < 0.15, "with absorption H_I = {hi}");
-        assert!(kr > 0.75, "Kr = {kr}");
+    let mean = |r: &[(f64, f64)]| r.iter().map(|w| w.0).sum::<f64>() / r.len() as f64;
+    assert!(
+        free.iter().all(|w| w.1 < 0.1),
+        "the reference flume reflects: {free:?}"
+    );
+    assert!(
+        (mean(&on) / mean(&free) - 1.0).abs() < 0.06,
+        "with absorption H_I = {on:?}, without reflection {free:?}"
+    );
+    assert!(on.iter().all(|w| w.1 > 0.75), "Kr: {on:?}");
+    for w in on.windows(2) {
+        assert!((w[1].0 / w[0].0 - 1.0).abs() < 0.05, "{on:?}");
     }
-    assert!((on[1].0 / on[0].0 - 1.0).abs() < 0.05, "{on:?}");
 }
 
 /// An absorption probe inside the piston's kernel is refused, naming the field, the value and the
@@ -1374,20 +1398,22 @@ fn unwritten_walls_are_mdbc_with_free_slip() {
     );
 }
 
-/// `pair_precision`: `f64` when unwritten, `f32` when asked; refused, with an error naming the
-/// field and what to do, together with the two options whose terms exist only in `f64` (CCSPH
-/// and Antuono's diffusion). A run record without the field (made before it existed) reads as
-/// `f64`, so `--reuse` still takes it.
+/// `pair_precision`: `f32` when unwritten, `f64` when asked; with the two options whose terms
+/// exist only in `f64` (CCSPH and Antuono's diffusion) the unwritten default is `f64` and an
+/// explicit `f32` is refused, with an error naming the field and what to do. A run record
+/// without the field (made before it existed) reads as `f64`, so `--reuse` does not take it for
+/// a run of the present default.
 #[test]
-fn pair_precision_defaults_to_f64_and_refuses_f64_only_options() {
+fn pair_precision_defaults_to_f32_and_refuses_it_with_f64_only_options() {
     use meadow::case::flume::{Numerics, NumericsFile, PairPrecision};
     let resolve = |text: &str| toml::from_str::<NumericsFile>(text).unwrap().validate();
-    assert_eq!(resolve("").unwrap().pair_precision, PairPrecision::F64);
+    assert_eq!(resolve("").unwrap().pair_precision, PairPrecision::F32);
     assert_eq!(
-        resolve("pair_precision = \"f32\"").unwrap().pair_precision,
-        PairPrecision::F32
+        resolve("pair_precision = \"f64\"").unwrap().pair_precision,
+        PairPrecision::F64
     );
     for other in ["ccsph_min_det = 0.65", "diffusion = \"antuono\""] {
+        assert_eq!(resolve(other).unwrap().pair_precision, PairPrecision::F64);
         let e = resolve(&format!("pair_precision = \"f32\"\n{other}"))
             .unwrap_err()
             .to_string();
@@ -1400,5 +1426,13 @@ fn pair_precision_defaults_to_f64_and_refuses_f64_only_options() {
     let mut old = serde_json::to_value(Numerics::default()).unwrap();
     old.as_object_mut().unwrap().remove("pair_precision");
     let old: Numerics = serde_json::from_value(old).unwrap();
-    assert_eq!(old, Numerics::default());
+    assert_eq!(old.pair_precision, PairPrecision::F64);
+    assert_ne!(old, Numerics::default());
+    assert_eq!(
+        old,
+        Numerics {
+            pair_precision: PairPrecision::F64,
+            ..Numerics::default()
+        }
+    );
 }

@@ -84,6 +84,7 @@ fn summary_of(toml: &str) -> meadow::run::RunSummary {
             .map(|v| v.report())
             .unwrap_or_default(),
         numerics: Some(case.numerics.clone()),
+        gauges: Some(meadow::case::gauges::records(&case.gauges)),
     }
 }
 
@@ -696,6 +697,78 @@ source = "closed form 2a"
             count() == made,
             reused,
             "variant {v}: reused = {reused} expected"
+        );
+    }
+}
+
+/// `--reuse` does not take a run whose gauges were of other kinds than this build resolves from
+/// the same case text (the default kind was the SWL `elevation` gauge before it became the mass
+/// column): a summary recording this build's kinds is reused, one recording `elevation` for a
+/// gauge that now resolves to `column` is run again, and an older summary without the record is
+/// reused only when every elevation gauge of the case is written `kind = "elevation"`.
+#[test]
+fn reuse_reruns_a_run_made_with_other_gauge_kinds() {
+    let tmp = tempfile::tempdir().unwrap();
+    let checks = r#"
+[analysis]
+t_start = 0.0
+segment = 40.0
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "hrms", run = "r", at = "a" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 1e-12 } }
+source = "closed form 2a"
+"#;
+    let swl = CASE
+        .replace("x = 2.0\n", "x = 2.0\nkind = \"elevation\"\n")
+        .replace("x = 2.5\n", "x = 2.5\nkind = \"elevation\"\n")
+        .replace("x = 6.0\n", "x = 6.0\nkind = \"elevation\"\n");
+    assert_eq!(swl.matches("kind = \"elevation\"").count(), 3);
+    // 0: this build's kinds recorded; 1: `elevation` recorded for gauge a; 2: no record
+    let variant = std::sync::atomic::AtomicUsize::new(0);
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let runner =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
+            let mut summary = summary_of(toml);
+            match variant.load(std::sync::atomic::Ordering::SeqCst) {
+                0 => {}
+                1 => {
+                    summary.gauges.as_mut().unwrap()[0].kind =
+                        meadow::case::gauges::GaugeKind::Elevation
+                }
+                _ => summary.gauges = None,
+            }
+            let json = serde_json::to_value(&summary).unwrap();
+            assert_eq!(json.get("gauges").is_some(), summary.gauges.is_some());
+            std::fs::write(out.join("summary.json"), json.to_string()).unwrap();
+            Ok(())
+        };
+    let mut o = opts(tmp.path(), Tier::Quick, &runner);
+    let count = || calls.load(std::sync::atomic::Ordering::SeqCst);
+    // (case text, variant, reused?): the default-kind case and the all-SWL one
+    for (name, text, v, reused) in [
+        ("col0", CASE, 0, true),
+        ("col1", CASE, 1, false),
+        ("col2", CASE, 2, false),
+        ("swl0", swl.as_str(), 0, true),
+        ("swl2", swl.as_str(), 2, true),
+    ] {
+        let dir = tmp.path().join(name);
+        write_case(&dir, text, checks);
+        o.reuse = None;
+        variant.store(v, std::sync::atomic::Ordering::SeqCst);
+        validate::run_case_dir(&dir, &o).unwrap();
+        let made = count();
+        o.reuse = Some(tmp.path().join("reports"));
+        validate::run_case_dir(&dir, &o).unwrap();
+        assert_eq!(
+            count() == made,
+            reused,
+            "{name}: reused = {reused} expected"
         );
     }
 }

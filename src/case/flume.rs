@@ -336,7 +336,9 @@ pub enum Slip {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PairPrecision {
-    /// `f64` throughout (four neighbours per AVX2 register).
+    /// `f64` throughout (four neighbours per AVX2 register). `Default` only for reading run
+    /// records written before the field existed (they were `f64`); the case file's default is
+    /// resolved in [`NumericsFile::validate`] (`f32` where available).
     #[default]
     F64,
     /// The pair terms in `f32` with positions and the particles' state in `f64`, eight
@@ -387,11 +389,12 @@ pub enum PairPrecision {
 ///   the surface band left unshifted it removes the T = 2 s wave's loss along the flume (0.45 →
 ///   0.06 %/m at h/dp 12) but lowers the generated wave by 0.8 % and does not help a T = 1.2 s
 ///   wave (kh 1.55), which loses ~2 %/m either way; the table is in that module.
-/// - **Pair terms in `f64`** (`pair_precision = "f64"`). With `"f32"` (`crate::sph::single`, as
-///   DualSPHysics computes them) these numerics run 1.4–1.5× faster and the four regular waves of
-///   `validation/regular_generation` arrive within 0.2 % (mean absolute, 0.6 % at most) of their
-///   `f64` heights (`docs/validation.md`, Speed); `f64` stays the default until the full
-///   validation tier has been run in `f32`.
+/// - **Pair terms in `f32`** (`pair_precision = "f32"`; `crate::sph::single`, as DualSPHysics
+///   computes them). These numerics run 1.4–1.5× faster than with `"f64"`, and the four regular
+///   waves of `validation/regular_generation` arrive within 0.2 % (mean absolute, 0.6 % at most)
+///   of their `f64` heights; zhu_2021_kelp5 and ciem_posidonia pass the same checks either way
+///   (`docs/validation.md`, Speed). With `ccsph_min_det` or Antuono's diffusion, whose terms are
+///   `f64` only, the default is `"f64"`.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsFile {
@@ -430,8 +433,8 @@ pub struct NumericsFile {
     /// (the free-surface band; 1 to 2, or 0 = diffusion everywhere; default 1.9,
     /// `crate::sph::terms::diffusion::DIVR_SURFACE`, chosen on the table there).
     pub diffusion_surface: Option<f64>,
-    /// The pair terms' number type: `f64` (default) or `f32` (`crate::sph::single`; not with
-    /// `ccsph_min_det` or `diffusion = "antuono"`).
+    /// The pair terms' number type: `f32` (default; `crate::sph::single`; not with
+    /// `ccsph_min_det` or `diffusion = "antuono"`, whose default is `f64`) or `f64`.
     pub pair_precision: Option<PairPrecision>,
 }
 
@@ -566,8 +569,16 @@ impl NumericsFile {
                 }
                 _ => Slip::NoSlip,
             },
-            pair_precision: match self.pair_precision.unwrap_or_default() {
-                PairPrecision::F32 if self.ccsph_min_det.is_some() => {
+            pair_precision: match self.pair_precision {
+                // The default: f32 where the f32 pair terms exist, f64 with the two options
+                // that have f64 terms only.
+                None if self.ccsph_min_det.is_some()
+                    || self.diffusion == Some(Diffusion::Antuono) =>
+                {
+                    PairPrecision::F64
+                }
+                None => PairPrecision::F32,
+                Some(PairPrecision::F32) if self.ccsph_min_det.is_some() => {
                     return Err(CaseError::new(
                         "numerics.pair_precision",
                         "f32",
@@ -575,7 +586,7 @@ impl NumericsFile {
                          f64 only): use \"f64\" or drop ccsph_min_det",
                     ))
                 }
-                PairPrecision::F32 if self.diffusion == Some(Diffusion::Antuono) => {
+                Some(PairPrecision::F32) if self.diffusion == Some(Diffusion::Antuono) => {
                     return Err(CaseError::new(
                         "numerics.pair_precision",
                         "f32",
@@ -583,7 +594,7 @@ impl NumericsFile {
                          \"f64\" or another diffusion",
                     ))
                 }
-                p => p,
+                Some(p) => p,
             },
         })
     }

@@ -1,17 +1,19 @@
 //! `[[gauges]]`: free-surface elevation gauges at a position x, and velocity probes at (x, z).
 use super::{check_range, flume::Flume, CaseError};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// What a gauge measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GaugeKind {
     /// Free-surface elevation above still water at x \[m\], DualSPHysics' SWL method (the
     /// half-mass level of the kernel-summed mass; `crate::sph::gauges`). It reads a flowing
-    /// wave a few per cent above the particles' mass column.
+    /// wave a few per cent above the particles' mass column (2.5–4.6 % at h/dp 12), so it is an
+    /// option (`kind = "elevation"`), no longer the default.
     Elevation,
     /// Free-surface elevation above still water at x \[m\] from the particles' mass column (their
-    /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`).
+    /// volume at ρ0 per unit length, 1D-kernel weighted; `crate::sph::gauges`): the particles'
+    /// own mass balance, what a wave gauge in a laboratory measures. The default of `kind`.
     Column,
     /// Horizontal and vertical velocity at (x, z) [m/s].
     Velocity,
@@ -29,8 +31,32 @@ impl GaugeKind {
     }
 }
 
+/// `kind` when a gauge does not write it: the mass column (issue 14 item 3: the SWL method reads
+/// flowing waves a few per cent high, the column is the particles' own volume).
 fn default_kind() -> GaugeKind {
-    GaugeKind::Elevation
+    GaugeKind::Column
+}
+
+/// A gauge as a run's records keep it (`summary.json`, `made_with.json`): its name and the
+/// kind this build resolved, so that a run of another default kind is not reused or resumed as
+/// one of this build.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GaugeRecord {
+    /// Column name.
+    pub name: String,
+    /// Resolved kind.
+    pub kind: GaugeKind,
+}
+
+/// The records of `gauges`.
+pub fn records(gauges: &[Gauge]) -> Vec<GaugeRecord> {
+    gauges
+        .iter()
+        .map(|g| GaugeRecord {
+            name: g.name.clone(),
+            kind: g.kind,
+        })
+        .collect()
 }
 
 /// One `[[gauges]]` entry as written.
@@ -45,8 +71,8 @@ pub struct GaugeFile {
     /// Height above the still-water level for velocity probes \[m\] (negative below SWL).
     #[serde(default)]
     pub z: Option<f64>,
-    /// `elevation` (default; DualSPHysics' SWL method), `column` (mass column), `velocity` or
-    /// `drag_power`.
+    /// `column` (default; the mass column), `elevation` (DualSPHysics' SWL method), `velocity`
+    /// or `drag_power`.
     #[serde(default = "default_kind")]
     pub kind: GaugeKind,
     /// The vegetation patch of a `drag_power` gauge (0-based, in the order of `[[vegetation]]`).

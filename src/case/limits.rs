@@ -65,6 +65,7 @@ pub fn check(case: &Case) -> Result<Vec<String>, CaseError> {
     warnings.extend(short_wave_warning(case, period, k));
     warnings.extend(damping_zone_warnings(case));
     warnings.extend(shallow_gauge_warnings(case));
+    warnings.extend(wall_column_warnings(case));
     Ok(warnings)
 }
 
@@ -185,6 +186,28 @@ fn shallow_gauge_warnings(case: &Case) -> Vec<String> {
     warnings
 }
 
+/// A warning for each mass-column gauge within 4h of the paddle's mean position or of the end
+/// wall, where the wider of its two kernels reaches past the wall and the gauge reads high
+/// (`crate::sph::gauges::column_elevation`).
+fn wall_column_warnings(case: &Case) -> Vec<String> {
+    let dp = case.particles.dp;
+    let reach = 4.0 * case.numerics.coefh * std::f64::consts::SQRT_2 * dp;
+    let length = case.flume.length;
+    case.gauges
+        .iter()
+        .filter(|g| g.kind == super::gauges::GaugeKind::Column)
+        .filter(|g| g.x < reach || g.x > length - reach)
+        .map(|g| {
+            format!(
+                "gauge `{}` at x = {} m is within 4h = {reach:.3} m of the paddle or the end                  wall (flume.length = {length} m): the mass-column gauge's kernel reaches past                  the wall and reads high there; place it in [{reach:.3}, {:.3}] m or use                  kind = \"elevation\"",
+                g.name,
+                g.x,
+                length - reach
+            )
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -258,15 +281,45 @@ mod tests {
         );
     }
 
-    /// An elevation gauge on a beach where the still water is shallower than 2h is warned,
-    /// naming the gauge, the depth and 2h; a mass-column gauge there is not.
+    /// A mass-column gauge (the default kind) within 4h of the paddle or the end wall is warned,
+    /// naming the gauge and the allowed range; one 4h away, or an SWL gauge there, is not.
+    #[test]
+    fn column_gauges_next_to_a_wall_are_warned() {
+        // h = 2.0 · √2 · 0.025 = 0.0707 m, 4h = 0.283 m.
+        let c = super::super::CaseFile::from_toml(
+            "[flume]\nlength = 6.0\ndepth = 0.5\n[particles]\ndp = 0.025\n[wavemaker]\n\
+             kind = \"regular\"\nheight = 0.05\nperiod = 1.5\n\
+             [[gauges]]\nname = \"near\"\nx = 0.25\n[[gauges]]\nname = \"ok\"\nx = 0.29\n\
+             [[gauges]]\nname = \"swl\"\nx = 0.25\nkind = \"elevation\"\n\
+             [[gauges]]\nname = \"end\"\nx = 5.8\n",
+        )
+        .unwrap()
+        .validate("t")
+        .unwrap();
+        let w = check(&c).unwrap();
+        assert!(
+            w.iter()
+                .any(|w| w.contains("`near`") && w.contains("[0.283, 5.717]")),
+            "{w:?}"
+        );
+        assert!(w.iter().any(|w| w.contains("`end`")), "{w:?}");
+        assert!(
+            w.iter()
+                .all(|w| !w.contains("`ok`") && !w.contains("`swl`")),
+            "{w:?}"
+        );
+    }
+
+    /// An SWL elevation gauge on a beach where the still water is shallower than 2h is warned,
+    /// naming the gauge, the depth and 2h; a mass-column gauge there (the default kind) is not.
     #[test]
     fn elevation_gauges_in_water_shallower_than_two_smoothing_lengths_are_warned() {
         let c = super::super::CaseFile::from_toml(
             "[flume]\nlength = 10.0\ndepth = 0.5\nbed = [[0.0, 0.0], [2.0, 0.0], [10.0, 0.6]]\n\
              [particles]\ndp = 0.025\n[wavemaker]\nkind = \"regular\"\nheight = 0.05\n\
-             period = 1.5\n[[gauges]]\nname = \"deep\"\nx = 1.0\n[[gauges]]\nname = \"beach\"\n\
-             x = 6.0\n[[gauges]]\nname = \"col\"\nx = 6.0\nkind = \"column\"\n",
+             period = 1.5\n[[gauges]]\nname = \"deep\"\nx = 1.0\nkind = \"elevation\"\n\
+             [[gauges]]\nname = \"beach\"\nx = 6.0\nkind = \"elevation\"\n[[gauges]]\n\
+             name = \"col\"\nx = 6.0\n",
         )
         .unwrap()
         .validate("t")

@@ -40,9 +40,9 @@ pub struct Args {
     /// result.
     #[arg(long)]
     pub stages: bool,
-    /// The pair terms' number type (`[numerics] pair_precision`): `f64` (the preset's, as its
-    /// case is written) or `f32` (eight neighbours per AVX2 register, as DualSPHysics computes).
-    #[arg(long, value_enum, default_value_t = Precision::F64)]
+    /// The pair terms' number type (`[numerics] pair_precision`): `f32` (the case files'
+    /// default; eight neighbours per AVX2 register, as DualSPHysics computes) or `f64` (four).
+    #[arg(long, value_enum, default_value_t = Precision::F32)]
     pub precision: Precision,
 }
 
@@ -142,9 +142,10 @@ pub fn measure(
     }
     let mut case = preset.case(dp).map_err(anyhow::Error::msg)?;
     case.run.duration = duration;
-    if precision == Precision::F32 {
-        case.numerics.pair_precision = PairPrecision::F32;
-    }
+    case.numerics.pair_precision = match precision {
+        Precision::F64 => PairPrecision::F64,
+        Precision::F32 => PairPrecision::F32,
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;

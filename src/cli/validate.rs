@@ -42,7 +42,8 @@ pub struct Args {
     /// one this invocation would run (`gauges.csv` and a readable `summary.json` present) and run
     /// only the others: to add rows or runs to a report, or to finish an interrupted validation.
     /// A run whose `summary.json` reports other numerics (coefh, coefsound, wall model, ... with
-    /// this build's defaults filled in) or another vegetation (Cd, drag heights, drag cell) than
+    /// this build's defaults filled in), another vegetation (Cd, drag heights, drag cell) or
+    /// other gauge kinds (the SWL `elevation` gauge was the default before the mass column) than
     /// this build derives from the same case is run again. The solver's code itself is not
     /// compared: after a change to the solver that keeps its options, run without it.
     #[arg(long)]
@@ -52,7 +53,7 @@ pub struct Args {
     /// ends): a run whose folder holds a checkpoint, its `gauges.csv` and exactly the `case.toml`
     /// this invocation assembles resumes there, bit for bit as if never stopped; the others run
     /// from the start. Give the same command as before with `--resume` added. A checkpoint made
-    /// with other numerics or vegetation than this build resolves (`made_with.json`) is not
+    /// with other numerics, vegetation or gauge kinds than this build resolves (`made_with.json`) is not
     /// resumed: that run starts afresh, and says so. As with `--reuse`, the solver's code itself
     /// is not compared: after a change to the solver that keeps its options, run without it.
     #[arg(long, conflicts_with_all = ["replay", "collect"])]

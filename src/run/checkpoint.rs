@@ -66,7 +66,8 @@ pub struct Checkpoint {
 pub const MADE_WITH_FILE: &str = "made_with.json";
 
 /// What a run was started with beyond its case text: the numerics this build resolved (defaults
-/// filled in) and the vegetation it derived (Cd, drag heights, the particles' drag cell). A
+/// filled in), the vegetation it derived (Cd, drag heights, the particles' drag cell) and the
+/// kind of each gauge. A
 /// checkpoint resumes only under a build that resolves the same, so that a default changed
 /// between the interruption and the resume does not make one record of two formulations.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -75,6 +76,10 @@ pub struct MadeWith {
     pub numerics: crate::case::flume::Numerics,
     /// The vegetation report, per patch.
     pub vegetation: Vec<crate::sph::vegetation::PatchReport>,
+    /// The gauges with their resolved kinds (empty in the records of builds before it was kept,
+    /// which then match no case with gauges: such a checkpoint runs again from the start).
+    #[serde(default)]
+    pub gauges: Vec<crate::case::gauges::GaugeRecord>,
 }
 
 impl MadeWith {
@@ -85,6 +90,7 @@ impl MadeWith {
             vegetation: super::setup::vegetation_of(case)
                 .map(|v| v.report())
                 .unwrap_or_default(),
+            gauges: crate::case::gauges::records(&case.gauges),
         }
     }
 
@@ -108,7 +114,12 @@ mod tests {
 
     /// The checkpoint layout of earlier builds, field by field: the driver's position flat, the
     /// absorber's state as one record (correction stroke, velocity, step start, error mean,
-    /// still-water reading).
+    /// still-water reading), and since 2026-12-24 the absorber's two lag stages after it (so a
+    /// checkpoint of an absorbing run of an earlier build does not resume; one without
+    /// absorption does).
+    /// Correction stroke, velocity, step start, error mean, still-water reading, lag stages.
+    type EarlierAbsorber = (f64, f64, f64, f64, Option<f64>, [f64; 2]);
+
     #[derive(Serialize)]
     struct Earlier {
         particles: Particles,
@@ -122,7 +133,7 @@ mod tests {
         next_checkpoint: u64,
         rho_min: f64,
         rho_max: f64,
-        absorber: Option<(f64, f64, f64, f64, Option<f64>)>,
+        absorber: Option<EarlierAbsorber>,
     }
 
     /// A checkpoint's bytes are those of the earlier layout with the same values, so a
@@ -166,6 +177,7 @@ mod tests {
                 AbsorberState {
                     e_mean: 1e-4,
                     eta0: Some(-2e-4),
+                    lag: [1e-3, 2e-3],
                 },
             )),
         };
@@ -181,7 +193,7 @@ mod tests {
             next_checkpoint: 2,
             rho_min: 998.0,
             rho_max: 1003.0,
-            absorber: Some((0.004, 0.0, 0.36, 1e-4, Some(-2e-4))),
+            absorber: Some((0.004, 0.0, 0.36, 1e-4, Some(-2e-4), [1e-3, 2e-3])),
         };
         let (a, b) = (
             bincode::serialize(&now).unwrap(),

@@ -139,6 +139,11 @@ pub struct RunSummary {
     /// (absent from summaries written before they were recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub numerics: Option<crate::case::flume::Numerics>,
+    /// The gauges the run recorded, with the kind this build resolved for each (absent from
+    /// summaries written before they were recorded, when a gauge without `kind` was the SWL
+    /// `elevation` gauge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gauges: Option<Vec<crate::case::gauges::GaugeRecord>>,
 }
 
 /// Why a run stopped.
@@ -250,6 +255,7 @@ fn run_in_pool(case: &Case, out_dir: &Path, opts: &RunOptions) -> Result<RunSumm
             .map(|v| v.report())
             .unwrap_or_default(),
         numerics: Some(case.numerics.clone()),
+        gauges: Some(crate::case::gauges::records(&case.gauges)),
     };
     let json =
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Other(e.to_string()))?;
@@ -419,7 +425,7 @@ impl<'a> Driver<'a> {
     ) -> Result<Self, RunError> {
         if checkpoint::MadeWith::of(case).matches_record(dir) == Some(false) {
             return Err(RunError::Other(format!(
-                "{}: the run was started with other numerics or vegetation than this build \
+                "{}: the run was started with other numerics, vegetation or gauge kinds than this build \
                  resolves from the case ({} in that folder); run it again without --resume",
                 dir.join(checkpoint::FILE).display(),
                 checkpoint::MADE_WITH_FILE

@@ -1,6 +1,7 @@
 //! Gauges evaluated on the particles, through a read-only [`View`] of them
-//! ([`super::integrator::Simulation::view`]): free-surface elevation by the DualSPHysics "SWL"
-//! method and velocity probes by kernel interpolation. Which gauges a case samples, when, and the
+//! ([`super::integrator::Simulation::view`]): free-surface elevation from the particles' mass
+//! column (the default gauge) or by the DualSPHysics "SWL" method, and velocity probes by kernel
+//! interpolation. Which gauges a case samples, when, and the
 //! CSV they go to are the run driver's ([`crate::run::gauges`]).
 //!
 //! * Elevation at `x` (DualSPHysics `GaugeSwl`, Domínguez et al. 2022 §3): the kernel-summed

@@ -13,7 +13,7 @@
 //! | [`integrator`] | [`integrator::Simulation`]: forces, time step, symplectic step, checks |
 //! | [`gather`] | the interaction loop: one gather kernel, the pair interactions as types |
 //! | [`single`] | the pair terms in `f32`, eight neighbours per AVX2 register (`pair_precision = "f32"`) |
-//! | [`gauges`] | SWL elevation gauges and velocity probes, on a [`view::View`] |
+//! | [`gauges`] | elevation gauges (mass column, SWL), velocity probes, drag power, on a [`view::View`] |
 //! | [`view`] | the read-only view of the state that the gauges take |
 //! | [`vegetation`] | the vegetation drag hook |
 //! | [`standing_wave`] | a standing wave in a closed tank: the numerics' dissipation against Lamb's viscous decay |

@@ -593,10 +593,10 @@ impl<'a> Execution<'a> {
             self.load(j, &rn, &run_dir, &text);
             return Ok(Prepared::Settled);
         }
-        // `--resume`: an interrupted run of exactly this text, started with the numerics and
-        // vegetation this build resolves from it (`made_with.json`; a checkpoint without the
-        // record predates it and is taken on its text), continues from its checkpoint; any
-        // other checkpoint is stale and goes.
+        // `--resume`: an interrupted run of exactly this text, started with the numerics,
+        // vegetation and gauge kinds this build resolves from it (`made_with.json`; a
+        // checkpoint without the record predates it and is taken on its text), continues from
+        // its checkpoint; any other checkpoint is stale and goes.
         let checkpoint = run_dir.join(super::CHECKPOINT_FILE);
         let same_text = self.opts.resume
             && checkpoint.is_file()
@@ -608,8 +608,8 @@ impl<'a> Execution<'a> {
             match made {
                 Ok(Some(false)) | Err(_) => {
                     eprintln!(
-                        "{}/{rn}: its checkpoint was made with other numerics or vegetation \
-                         than this build resolves; run from the start",
+                        "{}/{rn}: its checkpoint was made with other numerics, vegetation or \
+                         gauge kinds than this build resolves; run from the start",
                         self.cfg.name
                     );
                     false

@@ -28,7 +28,19 @@ pub fn reusable(dir: &Path, text: &str, base: &Path) -> bool {
     let Ok(case) = validated_case(text, base, "reuse") else {
         return false;
     };
-    same_numerics(&used, &case) && same_vegetation(&used, &case)
+    same_numerics(&used, &case) && same_vegetation(&used, &case) && same_gauges(&used, &case)
+}
+
+/// Whether the run's gauges are of the kinds this build resolves from the same case text. A
+/// summary without the record was written when a gauge without `kind` was the SWL `elevation`
+/// gauge; it is taken only if every elevation gauge of the case resolves to `elevation` now (a
+/// gauge written `kind = "column"` then is not told from a defaulted one, and runs again).
+fn same_gauges(used: &RunSummary, case: &Case) -> bool {
+    use crate::case::gauges::{records, GaugeKind};
+    match &used.gauges {
+        Some(g) => *g == records(&case.gauges),
+        None => case.gauges.iter().all(|g| g.kind != GaugeKind::Column),
+    }
 }
 
 /// Whether the run used the numerics this build resolves from the same case text. A summary
