@@ -625,19 +625,8 @@ source = "closed form 2a"
     );
 }
 
-/// `--reuse` does not take a run made with other numerics than this build resolves from the same
-/// case text (a default changed while the text did not): one whose summary records another
-/// coefh, or an older summary without the record whose smoothing length, sound speed or wall
-/// particles differ from this build's flume, is run again; one with this build's numerics, or
-/// an older summary whose h, c0 and particle counts agree with this build's flume, is reused.
-#[test]
-fn reuse_reruns_a_run_made_with_other_numerics() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("reuse_num");
-    write_case(
-        &dir,
-        CASE,
-        r#"
+/// The checks of the `--reuse` tests: one Hrms of gauge `a` of run `r`.
+const REUSE_CHECKS: &str = r#"
 [analysis]
 t_start = 0.0
 segment = 40.0
@@ -648,8 +637,29 @@ quantity = { kind = "hrms", run = "r", at = "a" }
 reference = { value = 0.1 }
 tolerance = { quick = { rel = 1e-12 } }
 source = "closed form 2a"
-"#,
-    );
+"#;
+
+/// Run the case in `dir` once, then again with `--reuse` of its reports (`o.reports`):
+/// whether the second invocation made no run (`count`: the runner's calls so far).
+fn made_then_reused(dir: &Path, o: &mut Options, count: &dyn Fn() -> usize) -> bool {
+    o.reuse = None;
+    validate::run_case_dir(dir, o).unwrap();
+    let made = count();
+    o.reuse = Some(o.reports.clone());
+    validate::run_case_dir(dir, o).unwrap();
+    count() == made
+}
+
+/// `--reuse` does not take a run made with other numerics than this build resolves from the same
+/// case text (a default changed while the text did not): one whose summary records another
+/// coefh, or an older summary without the record whose smoothing length, sound speed or wall
+/// particles differ from this build's flume, is run again; one with this build's numerics, or
+/// an older summary whose h, c0 and particle counts agree with this build's flume, is reused.
+#[test]
+fn reuse_reruns_a_run_made_with_other_numerics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("reuse_num");
+    write_case(&dir, CASE, REUSE_CHECKS);
     // 0: other coefh recorded; 1: this build's; 2: no record, h off by 1e-6; 3: no record, this
     // build's flume; 4: no record, one wall particle fewer
     let variant = std::sync::atomic::AtomicUsize::new(0);
@@ -686,15 +696,10 @@ source = "closed form 2a"
     let count = || calls.load(std::sync::atomic::Ordering::SeqCst);
     // each variant: made once, then offered to --reuse; (variant, reused?)
     for (v, reused) in [(0, false), (1, true), (2, false), (3, true), (4, false)] {
-        o.reuse = None;
         variant.store(v, std::sync::atomic::Ordering::SeqCst);
-        validate::run_case_dir(&dir, &o).unwrap();
-        let made = count();
-        o.reuse = Some(tmp.path().join("reports"));
         // a re-run writes the variant again, so a non-reusable one stays non-reusable
-        validate::run_case_dir(&dir, &o).unwrap();
         assert_eq!(
-            count() == made,
+            made_then_reused(&dir, &mut o, &count),
             reused,
             "variant {v}: reused = {reused} expected"
         );
@@ -709,18 +714,6 @@ source = "closed form 2a"
 #[test]
 fn reuse_reruns_a_run_made_with_other_gauge_kinds() {
     let tmp = tempfile::tempdir().unwrap();
-    let checks = r#"
-[analysis]
-t_start = 0.0
-segment = 40.0
-[[runs]]
-name = "r"
-[[checks]]
-quantity = { kind = "hrms", run = "r", at = "a" }
-reference = { value = 0.1 }
-tolerance = { quick = { rel = 1e-12 } }
-source = "closed form 2a"
-"#;
     let swl = CASE
         .replace("x = 2.0\n", "x = 2.0\nkind = \"elevation\"\n")
         .replace("x = 2.5\n", "x = 2.5\nkind = \"elevation\"\n")
@@ -758,15 +751,10 @@ source = "closed form 2a"
         ("swl2", swl.as_str(), 2, true),
     ] {
         let dir = tmp.path().join(name);
-        write_case(&dir, text, checks);
-        o.reuse = None;
+        write_case(&dir, text, REUSE_CHECKS);
         variant.store(v, std::sync::atomic::Ordering::SeqCst);
-        validate::run_case_dir(&dir, &o).unwrap();
-        let made = count();
-        o.reuse = Some(tmp.path().join("reports"));
-        validate::run_case_dir(&dir, &o).unwrap();
         assert_eq!(
-            count() == made,
+            made_then_reused(&dir, &mut o, &count),
             reused,
             "{name}: reused = {reused} expected"
         );
