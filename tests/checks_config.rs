@@ -333,6 +333,61 @@ source = "closed form"
     assert!(!r.passed());
 }
 
+/// A run whose runner panics (a defect in the solver, say) is failed with the panic's message
+/// like any failed run; the invocation does not wait for it forever (it did: the driver's channel
+/// kept a sender alive while the panicking thread never reported). The case runs on a thread of
+/// its own so that a regression fails this test after a minute instead of hanging it.
+#[test]
+fn a_run_that_panics_is_failed_not_waited_for() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = folder(
+        tmp.path(),
+        r#"
+[[runs]]
+name = "good"
+[[runs]]
+name = "bad"
+[[checks]]
+quantity = { kind = "hrms", run = "good", at = "a" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "closed form"
+[[checks]]
+quantity = { kind = "hrms", run = "bad", at = "a" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "closed form"
+"#,
+    );
+    let root = tmp.path().to_path_buf();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: &RunContext| {
+            if name == "bad" {
+                panic!("index 7 out of range in the bad run");
+            }
+            write_sines(toml, out, &table_height);
+            Ok(())
+        };
+        let _ =
+            tx.send(validate::run_case_dir(&dir, &opts(&root, &runner)).map_err(|e| e.to_string()));
+    });
+    let r = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("the case finishes within a minute although a run panicked")
+        .unwrap();
+    let labels: Vec<&str> = r.checks.iter().map(|c| c.quantity.as_str()).collect();
+    assert_eq!(labels, ["Hrms good@a", "Hrms bad@a", "run completed"]);
+    assert!(r.checks[0].pass, "{:?}", r.checks[0]);
+    assert!(!r.checks[1].pass);
+    let why = r.checks[2].note.as_deref().unwrap();
+    assert!(
+        why.contains("panicked") && why.contains("index 7 out of range"),
+        "{why}"
+    );
+    assert!(!r.passed());
+}
+
 /// `for_each` makes one check per table row — label, gauge (by name, and by offset from a gauge)
 /// and reference from the row —, a `table`/`key`/`column` reference reads one cell, a gauge set
 /// averages, and a `[lookup]` bound comes from the table: all compared with the heights the

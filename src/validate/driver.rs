@@ -371,7 +371,13 @@ impl<'a> Launcher<'a> {
                 resume,
             };
             let t0 = std::time::Instant::now();
-            let r = (opts.runner)(&text, &name, case_dir, &dir, &cx);
+            // A runner that panics (a defect, not bad input) fails its run like any other
+            // error: unwinding out of this thread would leave `rx.recv()` in `run_case_in`
+            // waiting for a report that never comes, and the invocation would hang.
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                (opts.runner)(&text, &name, case_dir, &dir, &cx)
+            }))
+            .unwrap_or_else(|p| Err(RunFailure(format!("the run panicked: {}", panic_text(&*p)))));
             let secs = t0.elapsed().as_secs_f64();
             if let (Some(m), Some(b)) = (&opts.display, &bar) {
                 b.finish_and_clear();
@@ -385,6 +391,14 @@ impl<'a> Launcher<'a> {
             let _ = tx.send((j, secs, r));
         });
     }
+}
+
+/// The message a panic was raised with (`panic!` with a literal or a formatted string).
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".into())
 }
 
 /// Each planned row's variables before any calibration: the lookups and the series row's columns.
