@@ -289,14 +289,8 @@ fn table_height(x: f64) -> f64 {
     }
 }
 
-/// A run that fails leaves every check on it in the report, failed, with the reason, and a
-/// `run completed` failure; the checks on the run that worked are evaluated.
-#[test]
-fn a_check_on_a_failed_run_is_failed_not_absent() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = folder(
-        tmp.path(),
-        r#"
+/// Two runs, `good` and `bad`, and one check on each: the Hrms 0.1 of [`table_height`] at `a`.
+const GOOD_AND_BAD: &str = r#"
 [[runs]]
 name = "good"
 [[runs]]
@@ -311,8 +305,30 @@ quantity = { kind = "hrms", run = "bad", at = "a" }
 reference = { value = 0.1 }
 tolerance = { quick = { rel = 1e-9 } }
 source = "closed form"
-"#,
+"#;
+
+/// The report of [`GOOD_AND_BAD`] when run `bad` failed: the check on `good` passes, the one on
+/// `bad` is there, failed and naming the run, and a `run completed` failure says why (every
+/// part of `why`).
+fn assert_only_the_bad_run_failed(r: &validate::CaseReport, why: &[&str]) {
+    let labels: Vec<&str> = r.checks.iter().map(|c| c.quantity.as_str()).collect();
+    assert_eq!(labels, ["Hrms good@a", "Hrms bad@a", "run completed"]);
+    assert!(r.checks[0].pass, "{:?}", r.checks[0]);
+    assert!(!r.checks[1].pass && r.checks[1].note.as_deref().unwrap().contains("`bad`"));
+    let note = r.checks[2].note.as_deref().unwrap();
+    assert!(
+        !r.checks[2].pass && why.iter().all(|w| note.contains(w)),
+        "{note}"
     );
+    assert!(!r.passed());
+}
+
+/// A run that fails leaves every check on it in the report, failed, with the reason, and a
+/// `run completed` failure; the checks on the run that worked are evaluated.
+#[test]
+fn a_check_on_a_failed_run_is_failed_not_absent() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = folder(tmp.path(), GOOD_AND_BAD);
     let runner = |toml: &str, name: &str, _: &Path, out: &Path, _: &RunContext| {
         if name == "bad" {
             return Err(RunFailure("the solver stopped".into()));
@@ -321,16 +337,7 @@ source = "closed form"
         Ok(())
     };
     let r = validate::run_case_dir(&dir, &opts(tmp.path(), &runner)).unwrap();
-    let labels: Vec<&str> = r.checks.iter().map(|c| c.quantity.as_str()).collect();
-    assert_eq!(labels, ["Hrms good@a", "Hrms bad@a", "run completed"]);
-    assert!(r.checks[0].pass, "{:?}", r.checks[0]);
-    assert!(!r.checks[1].pass && r.checks[1].note.as_deref().unwrap().contains("`bad`"));
-    assert!(r.checks[2]
-        .note
-        .as_deref()
-        .unwrap()
-        .contains("the solver stopped"));
-    assert!(!r.passed());
+    assert_only_the_bad_run_failed(&r, &["the solver stopped"]);
 }
 
 /// A run whose runner panics (a defect in the solver, say) is failed with the panic's message
@@ -340,25 +347,7 @@ source = "closed form"
 #[test]
 fn a_run_that_panics_is_failed_not_waited_for() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = folder(
-        tmp.path(),
-        r#"
-[[runs]]
-name = "good"
-[[runs]]
-name = "bad"
-[[checks]]
-quantity = { kind = "hrms", run = "good", at = "a" }
-reference = { value = 0.1 }
-tolerance = { quick = { rel = 1e-9 } }
-source = "closed form"
-[[checks]]
-quantity = { kind = "hrms", run = "bad", at = "a" }
-reference = { value = 0.1 }
-tolerance = { quick = { rel = 1e-9 } }
-source = "closed form"
-"#,
-    );
+    let dir = folder(tmp.path(), GOOD_AND_BAD);
     let root = tmp.path().to_path_buf();
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
@@ -376,16 +365,7 @@ source = "closed form"
         .recv_timeout(std::time::Duration::from_secs(60))
         .expect("the case finishes within a minute although a run panicked")
         .unwrap();
-    let labels: Vec<&str> = r.checks.iter().map(|c| c.quantity.as_str()).collect();
-    assert_eq!(labels, ["Hrms good@a", "Hrms bad@a", "run completed"]);
-    assert!(r.checks[0].pass, "{:?}", r.checks[0]);
-    assert!(!r.checks[1].pass);
-    let why = r.checks[2].note.as_deref().unwrap();
-    assert!(
-        why.contains("panicked") && why.contains("index 7 out of range"),
-        "{why}"
-    );
-    assert!(!r.passed());
+    assert_only_the_bad_run_failed(&r, &["panicked", "index 7 out of range"]);
 }
 
 /// `for_each` makes one check per table row — label, gauge (by name, and by offset from a gauge)

@@ -9,6 +9,7 @@
 //! 3. the quick tier of every case through the solver (`quick_tier_of_every_case_passes`): fails
 //!    when any check fails or a value moves from `validation/baseline_quick.json`.
 
+use meadow::run::RunSummary;
 use meadow::validate::{self, assemble, Options, RunContext, RunFailure, Tier};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -639,6 +640,27 @@ tolerance = { quick = { rel = 1e-12 } }
 source = "closed form 2a"
 "#;
 
+/// The runner of the `--reuse` tests: counts its calls in `calls`, writes a 0.05 m cosine at
+/// every gauge and the run's summary ([`summary_of`]) as `edit` leaves it (given the case text).
+/// A record `edit` sets to `None` is left out of the file, as in a summary of a build before the
+/// record existed.
+fn summary_writer<'a>(
+    calls: &'a std::sync::atomic::AtomicUsize,
+    edit: impl Fn(&str, &mut RunSummary) + Sync + 'a,
+) -> impl Fn(&str, &str, &Path, &Path, &RunContext) -> Result<(), RunFailure> + Sync + 'a {
+    move |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
+        let mut summary = summary_of(toml);
+        edit(toml, &mut summary);
+        let json = serde_json::to_value(&summary).unwrap();
+        assert_eq!(json.get("numerics").is_some(), summary.numerics.is_some());
+        assert_eq!(json.get("gauges").is_some(), summary.gauges.is_some());
+        std::fs::write(out.join("summary.json"), json.to_string()).unwrap();
+        Ok(())
+    }
+}
+
 /// Run the case in `dir` once, then again with `--reuse` of its reports (`o.reports`):
 /// whether the second invocation made no run (`count`: the runner's calls so far).
 fn made_then_reused(dir: &Path, o: &mut Options, count: &dyn Fn() -> usize) -> bool {
@@ -664,34 +686,26 @@ fn reuse_reruns_a_run_made_with_other_numerics() {
     // build's flume; 4: no record, one wall particle fewer
     let variant = std::sync::atomic::AtomicUsize::new(0);
     let calls = std::sync::atomic::AtomicUsize::new(0);
-    let runner =
-        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
-            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
-            let mut summary = summary_of(toml);
-            let (sim, _) = meadow::run::setup::build(&parsed(toml)).unwrap();
-            summary.h = sim.par.h;
-            summary.c0 = sim.par.eos.c0;
-            summary.boundary_particles = sim.p.nb;
-            summary.fluid_particles = sim.p.nf();
-            match variant.load(std::sync::atomic::Ordering::SeqCst) {
-                0 => summary.numerics.as_mut().unwrap().coefh *= 0.75,
-                1 => {}
-                2 => {
-                    summary.numerics = None;
-                    summary.h *= 1.0 + 1e-6;
-                }
-                3 => summary.numerics = None,
-                _ => {
-                    summary.numerics = None;
-                    summary.boundary_particles -= 1;
-                }
+    let runner = summary_writer(&calls, |toml: &str, summary: &mut RunSummary| {
+        let (sim, _) = meadow::run::setup::build(&parsed(toml)).unwrap();
+        summary.h = sim.par.h;
+        summary.c0 = sim.par.eos.c0;
+        summary.boundary_particles = sim.p.nb;
+        summary.fluid_particles = sim.p.nf();
+        match variant.load(std::sync::atomic::Ordering::SeqCst) {
+            0 => summary.numerics.as_mut().unwrap().coefh *= 0.75,
+            1 => {}
+            2 => {
+                summary.numerics = None;
+                summary.h *= 1.0 + 1e-6;
             }
-            let json = serde_json::to_string(&summary).unwrap();
-            assert_eq!(json.contains("\"numerics\""), summary.numerics.is_some());
-            std::fs::write(out.join("summary.json"), json).unwrap();
-            Ok(())
-        };
+            3 => summary.numerics = None,
+            _ => {
+                summary.numerics = None;
+                summary.boundary_particles -= 1;
+            }
+        }
+    });
     let mut o = opts(tmp.path(), Tier::Quick, &runner);
     let count = || calls.load(std::sync::atomic::Ordering::SeqCst);
     // each variant: made once, then offered to --reuse; (variant, reused?)
@@ -722,24 +736,16 @@ fn reuse_reruns_a_run_made_with_other_gauge_kinds() {
     // 0: this build's kinds recorded; 1: `elevation` recorded for gauge a; 2: no record
     let variant = std::sync::atomic::AtomicUsize::new(0);
     let calls = std::sync::atomic::AtomicUsize::new(0);
-    let runner =
-        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
-            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-            write_gauges(toml, out, &|_, _, t| 0.05 * (2.0 * PI * 0.5 * t).cos());
-            let mut summary = summary_of(toml);
-            match variant.load(std::sync::atomic::Ordering::SeqCst) {
-                0 => {}
-                1 => {
-                    summary.gauges.as_mut().unwrap()[0].kind =
-                        meadow::case::gauges::GaugeKind::Elevation
-                }
-                _ => summary.gauges = None,
+    let runner = summary_writer(&calls, |_: &str, summary: &mut RunSummary| {
+        match variant.load(std::sync::atomic::Ordering::SeqCst) {
+            0 => {}
+            1 => {
+                summary.gauges.as_mut().unwrap()[0].kind =
+                    meadow::case::gauges::GaugeKind::Elevation
             }
-            let json = serde_json::to_value(&summary).unwrap();
-            assert_eq!(json.get("gauges").is_some(), summary.gauges.is_some());
-            std::fs::write(out.join("summary.json"), json.to_string()).unwrap();
-            Ok(())
-        };
+            _ => summary.gauges = None,
+        }
+    });
     let mut o = opts(tmp.path(), Tier::Quick, &runner);
     let count = || calls.load(std::sync::atomic::Ordering::SeqCst);
     // (case text, variant, reused?): the default-kind case and the all-SWL one

@@ -477,6 +477,13 @@ pub struct Numerics {
 }
 
 impl Numerics {
+    /// The smoothing length `h = coefh √(2 dp²)` \[m\] of a 2D case, DualSPHysics' definition
+    /// from the particle spacing (its user guide's `coefh`; √(3 dp²) in 3D): the solver's kernel
+    /// ([`crate::sph::integrator::Params::new`]) and every check made before a run use it.
+    pub fn smoothing_length(&self, dp: f64) -> f64 {
+        self.coefh * std::f64::consts::SQRT_2 * dp
+    }
+
     /// The default boundary layers: with mDBC, the layers that fill the kernel support
     /// 2h = 2√2 coefh dp beyond the wall (DualSPHysics' guidance: a boundary at least 2h thick),
     /// so that a fluid particle at the wall sees a full support (5 layers at coefh 1.5, 6 at

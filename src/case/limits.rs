@@ -122,7 +122,7 @@ fn short_wave_warning(case: &Case, period: f64, k: f64) -> Option<String> {
         return None;
     }
     let num = &case.numerics;
-    let h = num.coefh * std::f64::consts::SQRT_2 * dp;
+    let h = num.smoothing_length(dp);
     let c0 = num.coefsound * (crate::G * depth).sqrt();
     let loss = viscous_loss_per_m(num.viscosity, h, c0, period, depth);
     Some(format!(
@@ -162,7 +162,7 @@ fn shallow_gauge_warnings(case: &Case) -> Vec<String> {
     let dp = case.particles.dp;
     // The SWL gauge scans up from bed + h (`crate::sph::gauges::elevation`): in still water
     // shallower than 2h it has no full kernel of fluid to start from and reads noise or a dry bed.
-    let h = case.numerics.coefh * std::f64::consts::SQRT_2 * dp;
+    let h = case.numerics.smoothing_length(dp);
     let mut warnings = Vec::new();
     for g in case
         .gauges
@@ -191,7 +191,7 @@ fn shallow_gauge_warnings(case: &Case) -> Vec<String> {
 /// (`crate::sph::gauges::column_elevation`).
 fn wall_column_warnings(case: &Case) -> Vec<String> {
     let dp = case.particles.dp;
-    let reach = 4.0 * case.numerics.coefh * std::f64::consts::SQRT_2 * dp;
+    let reach = 4.0 * case.numerics.smoothing_length(dp);
     let length = case.flume.length;
     case.gauges
         .iter()
@@ -199,7 +199,10 @@ fn wall_column_warnings(case: &Case) -> Vec<String> {
         .filter(|g| g.x < reach || g.x > length - reach)
         .map(|g| {
             format!(
-                "gauge `{}` at x = {} m is within 4h = {reach:.3} m of the paddle or the end                  wall (flume.length = {length} m): the mass-column gauge's kernel reaches past                  the wall and reads high there; place it in [{reach:.3}, {:.3}] m or use                  kind = \"elevation\"",
+                "gauge `{}` at x = {} m is within 4h = {reach:.3} m of the paddle or the end \
+                 wall (flume.length = {length} m): the mass-column gauge's kernel reaches past \
+                 the wall and reads high there; place it in [{reach:.3}, {:.3}] m or use \
+                 kind = \"elevation\"",
                 g.name,
                 g.x,
                 length - reach
@@ -308,6 +311,8 @@ mod tests {
                 .all(|w| !w.contains("`ok`") && !w.contains("`swl`")),
             "{w:?}"
         );
+        // One sentence: no run of spaces left by a broken line continuation.
+        assert!(w.iter().all(|w| !w.contains("  ")), "{w:?}");
     }
 
     /// An SWL elevation gauge on a beach where the still water is shallower than 2h is warned,

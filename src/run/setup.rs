@@ -70,7 +70,7 @@ fn absorber_for(case: &Case, paddle: &Paddle) -> Result<Option<Absorber>, RunErr
     let Some(a) = &case.wavemaker.absorption else {
         return Ok(None);
     };
-    let h = case.numerics.coefh * std::f64::consts::SQRT_2 * case.particles.dp;
+    let h = case.numerics.smoothing_length(case.particles.dp);
     let min_x = 2.0 * h + paddle.max_stroke().0;
     let x = a.gauge_x.unwrap_or(min_x + 2.0 * case.particles.dp);
     if a.gauge_x.is_some() && (x < min_x || x >= case.flume.length) {

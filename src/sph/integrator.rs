@@ -116,7 +116,7 @@ pub struct Params {
 impl Params {
     /// Constants for spacing `dp`, depth (for c0) `depth` and the numerics.
     pub fn new(dp: f64, depth: f64, num: &Numerics) -> Self {
-        let h = num.coefh * std::f64::consts::SQRT_2 * dp;
+        let h = num.smoothing_length(dp);
         let c0 = num.coefsound * (G * depth).sqrt();
         let eos = Tait::new(num.rho0, c0);
         let diff_k = match num.diffusion {
