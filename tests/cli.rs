@@ -378,3 +378,66 @@ fn validate_names_each_run_and_logs_its_progress() {
         }
     }
 }
+
+/// `meadow dambreak` records, run by run, the numerics each run was made with (so a reader of
+/// `summary.json` can tell the pair precision and wall model without knowing the build), and a
+/// replay carries that record over instead of writing this build's defaults. The DualSPHysics
+/// run's values are those of DualSPHysics 5.4's own 2D dam-break example (coefh 1.0, coefsound
+/// 20, α 0.02, Fourtakas δ 0.1, dynamic boundaries), the settings the comparison is defined by.
+#[test]
+fn dambreak_summary_records_each_runs_numerics() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let st = meadow()
+        .args(["dambreak", "--check", "speed", "--threads", "1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.code().is_some() && out.join("summary.json").is_file(),
+        "meadow dambreak --check speed wrote no summary: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let read = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap()).unwrap()
+    };
+    let s = read(&out);
+    let runs = s["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2, "speed needs the two a/30 runs: {runs:?}");
+    let default = meadow::case::flume::Numerics::default();
+    for r in runs {
+        let n = &r["resolved_numerics"];
+        match r["run"].as_str().unwrap() {
+            "mm_default_a30" => {
+                assert_eq!(n["coefh"].as_f64(), Some(default.coefh));
+                assert_eq!(
+                    n["pair_precision"],
+                    serde_json::to_value(default.pair_precision).unwrap()
+                );
+            }
+            "mm_dsph_a30" => {
+                assert_eq!(n["coefh"].as_f64(), Some(1.0));
+                assert_eq!(n["coefsound"].as_f64(), Some(20.0));
+                assert_eq!(n["viscosity"].as_f64(), Some(0.02));
+                assert_eq!(n["delta"].as_f64(), Some(0.1));
+                assert_eq!(n["boundary"].as_str(), Some("dbc"), "{n}");
+            }
+            other => panic!("unexpected run {other}"),
+        }
+        assert!(n["pair_precision"].is_string(), "{n}");
+    }
+    let again = dir.path().join("replay");
+    let st = meadow()
+        .args(["dambreak", "--check", "speed", "--replay"])
+        .arg(&out)
+        .arg("--out")
+        .arg(&again)
+        .output()
+        .unwrap();
+    assert!(st.status.code().is_some());
+    assert_eq!(
+        read(&again)["runs"],
+        s["runs"],
+        "the replay changed the run records"
+    );
+}

@@ -21,7 +21,8 @@
 //! series (`MM1952_table`, `KO1996`), the foremost fluid particle as the front in (a)–(c) (a
 //! tongue one or two particles thick can run ahead of the half-mass edge when the kernel is
 //! wide), and the half-mass edge in (d). Writes `front.csv` (every run's record),
-//! `summary.json` (each check's value, bound and pass; each run's size and wall time) and
+//! `summary.json` (each check's value, bound and pass; each run's size, wall time and
+//! resolved numerics, `resolved_numerics`, with its pair precision) and
 //! `dam_break.png`.
 use crate::analysis::front::{front_speed, interpolate, leads, worst_lead};
 use crate::case::flume::Numerics;
@@ -93,6 +94,10 @@ struct Done {
     numerics: &'static str,
     rec: FrontRecord,
     threads: usize,
+    /// The numerics the run was made with, every field resolved (`summary.json`'s
+    /// `resolved_numerics`: pair precision, wall model, slip, ...); a replay carries over the
+    /// earlier record (null where that record had none) rather than this build's defaults.
+    resolved: serde_json::Value,
 }
 
 /// The runs [`plan`] can make: name and numerics.
@@ -231,6 +236,7 @@ fn execute(spec: &Spec, threads: usize, dt_star: f64) -> anyhow::Result<Done> {
         numerics: spec.numerics,
         rec,
         threads,
+        resolved: serde_json::to_value(&num)?,
     })
 }
 
@@ -445,6 +451,7 @@ fn write_summary(path: &Path, rows: &[Row], done: &[Done]) -> anyhow::Result<()>
                 "run": d.name, "numerics": d.numerics, "a": d.rec.a, "dp": d.rec.dp,
                 "particles": d.rec.particles, "steps": d.rec.steps,
                 "wall_seconds": d.rec.wall_seconds, "threads": d.threads,
+                "resolved_numerics": d.resolved,
             })
         })
         .collect();
@@ -520,7 +527,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 }
 
 /// The records of an earlier output folder: `front.csv` for the samples, `summary.json` for
-/// each run's size, steps, wall time and threads.
+/// each run's size, steps, wall time, threads and resolved numerics.
 fn replay(dir: &Path) -> anyhow::Result<Vec<Done>> {
     let text = std::fs::read_to_string(dir.join("front.csv"))?;
     let mut done: Vec<Done> = Vec::new();
@@ -561,6 +568,7 @@ fn replay(dir: &Path) -> anyhow::Result<Vec<Done>> {
                 numerics,
                 rec,
                 threads: 0,
+                resolved: serde_json::Value::Null,
             });
         }
         let r = &mut done
@@ -582,6 +590,10 @@ fn replay(dir: &Path) -> anyhow::Result<Vec<Done>> {
             d.rec.steps = run["steps"].as_u64().unwrap_or(0);
             d.rec.wall_seconds = run["wall_seconds"].as_f64().unwrap_or(f64::NAN);
             d.threads = run["threads"].as_u64().unwrap_or(0) as usize;
+            d.resolved = run
+                .get("resolved_numerics")
+                .cloned()
+                .unwrap_or(serde_json::Value::Null);
         }
     }
     Ok(done)
