@@ -384,7 +384,14 @@ pub enum PairPrecision {
 ///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348) — predicts
 ///   several per cent of height lost per metre. At α = 0.001 Lamb's decay `2νk²` of that ν is
 ///   0.57 %/m for the T 1.2 s wave at h/dp 12 (the standing-wave tank measures 0.51 %/m between
-///   α 0.001 and 0) and ~0.1 %/m for a T 2 s wave in 0.4 m; α is kept for robustness.
+///   α 0.001 and 0) and ~0.1 %/m for a T 2 s wave in 0.4 m; α is kept for robustness. Without
+///   it (`viscosity = 0`) a regular T 0.8 s wave (30 dp) keeps its height along the bare flume
+///   (2.65 → 0.06 %/m), the T 1.2 s wave of `validation/regular_generation` arrives −3.4 % at
+///   10 m instead of −5.4 %, and the T 2 s and 2.5 s waves and the JONSWAP sea of
+///   `validation/generation_jonswap` do not change; but without it the particles' disorder is
+///   undamped (the closed tank's kinetic energy grows at h/dp 12 while its mode decays, and at
+///   h/dp 8 the mode grows over the test's ten periods), so α stays until long runs show that
+///   disorder does not matter (`docs/studies/artificial_viscosity/`).
 /// - **Particle shifting off** (`shifting = 0`; [`crate::sph::terms::shifting`]). With A = 2 and
 ///   the surface band left unshifted it removes the T = 2 s wave's loss along the flume (0.45 →
 ///   0.06 %/m at h/dp 12) but lowers the generated wave by 0.8 % and does not help a T = 1.2 s

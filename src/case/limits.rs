@@ -8,13 +8,17 @@
 //! * Stroke: the piston amplitude `S/2 = H/(2 F)` with Biésel's transfer function `F = H/S`
 //!   (Biésel & Suquet 1951) must be less than half the flume length (an irregular sea: `Hs` at
 //!   `Tp`, as a representative stroke); beyond that the piston sweeps the flume.
-//! * Resolution: a wavelength under 25 dp is warned, with the loss per metre the artificial
-//!   viscosity alone causes ([`viscous_loss_per_m`]). With the default numerics the standing-wave
+//! * Resolution: a wavelength under 25 dp is warned. Such waves are not carried: at h/dp 12
+//!   (coefh 2, kernel support 5.7 dp) the 1.2–1.4 Hz band of `validation/generation_jonswap`'s
+//!   sea, 19–26 dp long, keeps about half its energy 2 m from the paddle and a fifth at 5 m,
+//!   with or without artificial viscosity (`docs/studies/artificial_viscosity/`): the kernel is a
+//!   sizeable fraction of the wavelength. With an artificial viscosity (a positive
+//!   `numerics.viscosity`; 0.001 by default) the warning adds the loss per metre it alone causes
+//!   ([`viscous_loss_per_m`]), which it does at every wavelength: with α = 0.001 the standing-wave
 //!   tank of `crate::sph::standing_wave` decays within 10 % of that rate from 25 to 65 dp a
-//!   wavelength (T 1.2 s in 0.5 m: 1.02 %/m against 1.07 at h/dp 6, λ = 24.5 dp; 0.54 against 0.57
-//!   at h/dp 12); the bare flume loses ~0.3 %/m at L = 110 dp (T 2 s, h 0.4 m). Below ~25 dp the
-//!   kernel (support 5.7 dp) becomes a sizeable fraction of the wavelength and the loss grows
-//!   beyond that rate (at h/dp 4, 16 dp, the tank's wave is no longer a clean mode).
+//!   wavelength (T 1.2 s in 0.5 m: 1.02 %/m against 1.07 at h/dp 6, λ = 24.5 dp; 0.54 against
+//!   0.57 at h/dp 12), and a regular T 0.8 s wave 30 dp long loses 2.65 %/m in the bare flume
+//!   (Lamb's rate 2.89 %/m; 0.06 %/m without the viscosity).
 //! * Gauges: an elevation gauge or velocity probe inside the damping zone reads waves the zone is
 //!   removing; an SWL elevation gauge where the still water is shallower than two smoothing
 //!   lengths (2h = 2 coefh √2 dp) has no full kernel of fluid above the bed to scan from, and
@@ -112,8 +116,8 @@ fn refuse_long_stroke(case: &Case, field: &str, height: f64, k: f64) -> Result<(
     Ok(())
 }
 
-/// The warning for a wavelength (wavenumber `k`) under [`MIN_WAVELENGTH_DP`] particle spacings,
-/// with the loss per metre the artificial viscosity alone causes.
+/// The warning for a wavelength (wavenumber `k`) under [`MIN_WAVELENGTH_DP`] particle spacings;
+/// with an artificial viscosity, also the loss per metre it alone causes.
 fn short_wave_warning(case: &Case, period: f64, k: f64) -> Option<String> {
     let depth = case.flume.depth;
     let wavelength = 2.0 * PI / k;
@@ -122,16 +126,24 @@ fn short_wave_warning(case: &Case, period: f64, k: f64) -> Option<String> {
         return None;
     }
     let num = &case.numerics;
-    let h = num.smoothing_length(dp);
-    let c0 = num.coefsound * (crate::G * depth).sqrt();
-    let loss = viscous_loss_per_m(num.viscosity, h, c0, period, depth);
+    let viscous = if num.viscosity > 0.0 {
+        let h = num.smoothing_length(dp);
+        let c0 = num.coefsound * (crate::G * depth).sqrt();
+        let loss = viscous_loss_per_m(num.viscosity, h, c0, period, depth);
+        format!(
+            ", and the artificial viscosity (numerics.viscosity = {}) alone takes {loss:.1} % of \
+             its height per metre",
+            num.viscosity
+        )
+    } else {
+        String::new()
+    };
     Some(format!(
         "wavemaker period {period} s: wavelength {wavelength:.3} m is {:.1} dp, under \
-         {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): expect the wave to lose more than \
-         {loss:.1} % of its height per metre (the artificial viscosity's decay at \
-         numerics.viscosity = {}; shorter waves lose more than that rate)",
+         {MIN_WAVELENGTH_DP} dp (particles.dp = {dp} m): the flume does not carry such a wave \
+         (at h/dp 12, waves of 19-26 dp keep about half their energy 2 m from the paddle){viscous}; \
+         use a smaller particles.dp",
         wavelength / dp,
-        num.viscosity
     ))
 }
 
@@ -263,7 +275,8 @@ mod tests {
         assert!(check(&c).unwrap().is_empty());
     }
 
-    /// A wavelength under 25 dp and a gauge in the damping zone are warned, naming the values.
+    /// A wavelength under 25 dp and a gauge in the damping zone are warned, naming the values; the
+    /// artificial viscosity's loss per metre is named only when there is one.
     #[test]
     fn short_waves_and_gauges_in_the_damping_zone_are_warned() {
         let c = case(
@@ -273,13 +286,28 @@ mod tests {
         .unwrap();
         let w = check(&c).unwrap();
         assert!(
-            w.iter()
-                .any(|w| w.contains("0.5 s") && w.contains("dp") && w.contains("per metre")),
+            w.iter().any(|w| w.contains("0.5 s")
+                && w.contains("particles.dp")
+                && w.contains("numerics.viscosity = 0.001")
+                && w.contains("per metre")),
             "{w:?}"
         );
         assert!(
             w.iter()
                 .any(|w| w.contains("`far`") && w.contains("damping")),
+            "{w:?}"
+        );
+        let c = case(
+            "[numerics]\nviscosity = 0.0\n",
+            "kind = \"regular\"\nheight = 0.01\nperiod = 0.5",
+        )
+        .unwrap();
+        let w = check(&c).unwrap();
+        assert!(
+            w.iter().any(|w| w.contains("0.5 s")
+                && w.contains("dp")
+                && w.contains("particles.dp")
+                && !w.contains("per metre")),
             "{w:?}"
         );
     }
