@@ -383,8 +383,9 @@ pub enum PairPrecision {
 ///   α = 0.01 that is ~10⁻³ m²/s here, a thousand times water's, and linear theory's laminar
 ///   dissipation — bottom boundary layer (Hunt 1952) plus bulk (Lamb 1932, art. 348) — predicts
 ///   several per cent of height lost per metre. At α = 0.001 Lamb's decay `2νk²` of that ν is
-///   0.57 %/m for the T 1.2 s wave at h/dp 12 (the standing-wave tank measures 0.51 %/m between
-///   α 0.001 and 0) and ~0.1 %/m for a T 2 s wave in 0.4 m; α is kept for robustness. Without
+///   0.57 %/m for the T 1.2 s wave at h/dp 12 (the standing-wave tank measured 0.51 %/m between
+///   α 0.001 and 0 on an earlier build; with this one, over 30 periods, its mode decays alike with
+///   and without α) and ~0.1 %/m for a T 2 s wave in 0.4 m; α is kept for robustness. Without
 ///   it (`viscosity = 0`) a regular T 0.8 s wave (30 dp) keeps its height along the bare flume
 ///   (2.65 → 0.06 %/m), the T 1.2 s wave of `validation/regular_generation` arrives −3.4 % at
 ///   10 m instead of −5.4 %, and the T 2 s and 2.5 s waves and the JONSWAP sea of

@@ -305,7 +305,6 @@ mod tests {
         let w = check(&c).unwrap();
         assert!(
             w.iter().any(|w| w.contains("0.5 s")
-                && w.contains("dp")
                 && w.contains("particles.dp")
                 && !w.contains("per metre")),
             "{w:?}"
