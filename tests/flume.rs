@@ -277,6 +277,50 @@ fn standing_wave_loses_no_more_than_its_viscosity() {
     );
 }
 
+/// The reconstructed viscosity (`viscosity_form = "reconstructed"`,
+/// [`meadow::sph::terms::viscosity`]) leaves a smooth wave alone: a linear velocity field is
+/// invisible to it (the unit tests there), so in the tank above at α = 0.01 — ten times the
+/// default, where the plain form's decay dwarfs the scheme's other losses — the mode decays at
+/// most half as fast as with Monaghan's form, and it still decays (the term is dissipative; the
+/// closed tank does not feed the wave). Measured when it was written: 1.35 against 3.83 %/m
+/// (Lamb's rate of the plain form's ν 8.2 %/m).
+#[test]
+fn reconstructed_viscosity_spares_a_smooth_wave() {
+    use meadow::case::flume::{PairPrecision, ViscosityForm};
+    let wave = meadow::sph::standing_wave::StandingWave {
+        period: 1.2,
+        depth: 0.5,
+        amp: 0.02,
+        hdp: 8.0,
+        periods: 10.0,
+    };
+    let rate = |form| {
+        let num = Numerics {
+            coefsound: 10.0,
+            viscosity: 0.01,
+            viscosity_form: form,
+            pair_precision: PairPrecision::F64,
+            ..Numerics::default()
+        };
+        let d = pool(1).install(|| wave.run(&num)).unwrap();
+        eprintln!(
+            "{form:?}: γ {:.5} 1/s ({:.3} %/m)",
+            d.gamma,
+            d.loss_per_m(d.gamma)
+        );
+        d.gamma
+    };
+    let (plain, recon) = (
+        rate(ViscosityForm::Monaghan),
+        rate(ViscosityForm::Reconstructed),
+    );
+    assert!(recon > 0.0, "the wave grew: γ {recon}");
+    assert!(
+        recon < 0.5 * plain,
+        "reconstructed γ {recon} against the plain form's {plain}"
+    );
+}
+
 /// What `data/dam_break/surge_front.csv` says about its series (its header): the file
 /// DualSPHysics 5.4 ships with its dam-break example as Koshizuka & Oka (1996) (`DSPH_KO`) is
 /// Martin & Moyce's table (`MM1952_table`) point for point (13 shared marks: T* within ±0.015,
@@ -445,6 +489,37 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
     assert_eq!(a, b);
     let c = run(&plain, 2);
     assert!(a.x.iter().zip(&c.x).any(|(p, q)| p != q));
+}
+
+/// With the reconstructed viscosity (`numerics.viscosity_form = "reconstructed"`, its velocity
+/// gradients an extra gather per force evaluation) 1 and 2 threads give bitwise the same state
+/// after 300 steps, the mass is unchanged, and the option is in use (the state differs from the
+/// plain form's in `f64`).
+#[test]
+fn reconstructed_viscosity_is_bitwise_reproducible() {
+    use meadow::case::flume::{PairPrecision, ViscosityForm};
+    let mut plain = small_wave_case(1.0);
+    plain.numerics.pair_precision = PairPrecision::F64;
+    let mut case = plain.clone();
+    case.numerics.viscosity_form = ViscosityForm::Reconstructed;
+    let run = |c: &meadow::case::Case, n: usize| {
+        pool(n).install(|| {
+            let mut sim = meadow::run::simulation_for(c).unwrap();
+            let m0 = sim.fluid_mass();
+            for _ in 0..300 {
+                sim.step().unwrap();
+            }
+            assert_eq!(sim.fluid_mass(), m0);
+            sim.p
+        })
+    };
+    let (a, b) = (run(&case, 1), run(&case, 2));
+    assert_eq!(a, b, "1 vs 2 threads");
+    let c = run(&plain, 2);
+    assert!(
+        a.x.iter().zip(&c.x).any(|(p, q)| p != q),
+        "option not in use"
+    );
 }
 
 /// With the pair terms in `f32` (`numerics.pair_precision = "f32"`), for mDBC and dynamic
@@ -1398,8 +1473,9 @@ fn unwritten_walls_are_mdbc_with_free_slip() {
     );
 }
 
-/// `pair_precision`: `f32` when unwritten, `f64` when asked; with the two options whose terms
-/// exist only in `f64` (CCSPH and Antuono's diffusion) the unwritten default is `f64` and an
+/// `pair_precision`: `f32` when unwritten, `f64` when asked; with the three options whose terms
+/// exist only in `f64` (CCSPH, Antuono's diffusion, the reconstructed viscosity) the unwritten
+/// default is `f64` and an
 /// explicit `f32` is refused, with an error naming the field and what to do. A run record
 /// without the field (made before it existed) reads as `f64`, so `--reuse` does not take it for
 /// a run of the present default.
@@ -1412,7 +1488,11 @@ fn pair_precision_defaults_to_f32_and_refuses_it_with_f64_only_options() {
         resolve("pair_precision = \"f64\"").unwrap().pair_precision,
         PairPrecision::F64
     );
-    for other in ["ccsph_min_det = 0.65", "diffusion = \"antuono\""] {
+    for other in [
+        "ccsph_min_det = 0.65",
+        "diffusion = \"antuono\"",
+        "viscosity_form = \"reconstructed\"",
+    ] {
         assert_eq!(resolve(other).unwrap().pair_precision, PairPrecision::F64);
         let e = resolve(&format!("pair_precision = \"f32\"\n{other}"))
             .unwrap_err()

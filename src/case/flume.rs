@@ -311,6 +311,27 @@ pub enum Diffusion {
     Antuono,
 }
 
+/// The form of the artificial viscosity ([`crate::sph::terms::viscosity`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ViscosityForm {
+    /// Monaghan (1992) on the whole approach velocity of a pair (DualSPHysics' form).
+    #[default]
+    Monaghan,
+    /// On what a limited linear reconstruction of the velocity leaves of the approach (after
+    /// Rosswog 2015 and Frontiere, Raskin & Owen 2017): a smooth wave is not damped, particle
+    /// noise is.
+    Reconstructed,
+}
+
+impl ViscosityForm {
+    /// Whether this is the default (a run record leaves it out then, as records made before
+    /// the field existed do).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// The wall model of bed, piston and end wall ([`crate::sph::boundary`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -414,6 +435,10 @@ pub struct NumericsFile {
     pub cfl: Option<f64>,
     /// Monaghan artificial-viscosity α (default 0.001).
     pub viscosity: Option<f64>,
+    /// `monaghan` (default) or `reconstructed`: the viscosity acting only on what a limited
+    /// linear reconstruction of the velocity leaves (`crate::sph::terms::viscosity`; f64 pair
+    /// terms only).
+    pub viscosity_form: Option<ViscosityForm>,
     /// `fourtakas` (default), `molteni` or `none`.
     pub diffusion: Option<Diffusion>,
     /// Density-diffusion δ (default 0.1).
@@ -458,6 +483,10 @@ pub struct Numerics {
     pub cfl: f64,
     /// Artificial viscosity α.
     pub viscosity: f64,
+    /// The viscosity's form (absent in the records of runs made before it existed, and left
+    /// out of a record when it is the default).
+    #[serde(default, skip_serializing_if = "ViscosityForm::is_default")]
+    pub viscosity_form: ViscosityForm,
     /// Density diffusion kind.
     pub diffusion: Diffusion,
     /// δ.
@@ -538,6 +567,7 @@ impl NumericsFile {
                 1.0,
                 "",
             )?,
+            viscosity_form: self.viscosity_form.unwrap_or_default(),
             diffusion: self.diffusion.unwrap_or(Diffusion::Fourtakas),
             delta: check_range("numerics.delta", self.delta.unwrap_or(0.1), 0.0, 1.0, "")?,
             rho0: check_range(
@@ -588,7 +618,8 @@ impl NumericsFile {
                 // The default: f32 where the f32 pair terms exist, f64 with the two options
                 // that have f64 terms only.
                 None if self.ccsph_min_det.is_some()
-                    || self.diffusion == Some(Diffusion::Antuono) =>
+                    || self.diffusion == Some(Diffusion::Antuono)
+                    || self.viscosity_form == Some(ViscosityForm::Reconstructed) =>
                 {
                     PairPrecision::F64
                 }
@@ -607,6 +638,16 @@ impl NumericsFile {
                         "f32",
                         "is not available with numerics.diffusion = \"antuono\" (f64 only): use \
                          \"f64\" or another diffusion",
+                    ))
+                }
+                Some(PairPrecision::F32)
+                    if self.viscosity_form == Some(ViscosityForm::Reconstructed) =>
+                {
+                    return Err(CaseError::new(
+                        "numerics.pair_precision",
+                        "f32",
+                        "is not available with numerics.viscosity_form = \"reconstructed\" (f64 \
+                         only): use \"f64\" or the \"monaghan\" form",
                     ))
                 }
                 Some(p) => p,

@@ -389,6 +389,9 @@ pub struct FluidAcc {
     ka: [f64; 3],
     /// The receiver's renormalised density gradient (Antuono; zero without).
     ga: (f64, f64),
+    /// The symmetric part of the receiver's renormalised velocity gradient, (xx, xz, zz), with
+    /// the reconstructed viscosity ([`terms::viscosity::reconstructed`]; zero without).
+    pub sa: [f64; 3],
     /// The sums.
     pub o: FluidOut,
 }
@@ -417,6 +420,7 @@ impl FluidAcc {
             rm: c.m * ra,
             ka,
             ga,
+            sa: [0.0; 3],
             o: FluidOut {
                 az: -G,
                 ..Default::default()
@@ -453,6 +457,9 @@ pub struct FluidFluid<'a> {
     pub kgc: &'a [[f64; 3]],
     /// Renormalised density gradients of the fluid (empty without Antuono's diffusion).
     pub grad: &'a [(f64, f64)],
+    /// Symmetric parts of the fluid's renormalised velocity gradients (empty without the
+    /// reconstructed viscosity).
+    pub vgrad: &'a [[f64; 3]],
 }
 
 /// `v[r − first]`, or `v` if it is empty (a term that is off).
@@ -476,7 +483,8 @@ impl Pair for FluidFluid<'_> {
             // In the part, index 0 is `r.start`, i.e. `kgc[0]` of the part.
             nb: 0,
             kgc: part_of(self.kgc, r.clone(), self.nb),
-            grad: part_of(self.grad, r, self.nb),
+            grad: part_of(self.grad, r.clone(), self.nb),
+            vgrad: part_of(self.vgrad, r, self.nb),
         }
     }
 
@@ -510,6 +518,8 @@ impl Pair for FluidFluid<'_> {
             let gdot = (ga.0 + gb.0) * dx + (ga.1 + gb.1) * dz;
             terms::diffusion::antuono_pair(self.c.km, f.irho[j], gdot)
         });
+        let recon = (!self.vgrad.is_empty())
+            .then(|| terms::viscosity::reconstructed(acc.sa, self.vgrad[j - self.nb], dx, dz));
         let t = pair_terms(
             &self.c,
             acc,
@@ -520,11 +530,13 @@ impl Pair for FluidFluid<'_> {
             f.neighbour(j),
             None,
             antuono,
+            recon,
         );
         t.add_to(&self.c, &mut acc.o, true);
     }
 
-    /// Without CCSPH and Antuono's term (the defaults) the four lanes' terms are evaluated at
+    /// Without CCSPH, Antuono's term and the reconstructed viscosity (the defaults) the four
+    /// lanes' terms are evaluated at
     /// once in AVX2 lanes (`F64x4`: the same IEEE operations, so the same bits per lane), then
     /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
@@ -538,7 +550,7 @@ impl Pair for FluidFluid<'_> {
         r2: &[f64; 4],
         keep: u32,
     ) {
-        if !(self.kgc.is_empty() && self.grad.is_empty()) {
+        if !(self.kgc.is_empty() && self.grad.is_empty() && self.vgrad.is_empty()) {
             add_each(self, acc, j0, dx, dz, r2, keep);
             return;
         }
@@ -551,7 +563,7 @@ impl Pair for FluidFluid<'_> {
                 self.f.neighbour4(j0),
             )
         };
-        let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None, None);
+        let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None, None, None);
         add_lanes(&mut acc.o, &t, keep);
     }
 }
@@ -627,7 +639,11 @@ impl FluidTerms<f64> {
 /// ([`terms::shifting`]) when on. A fluid neighbour (`wall = None`) adds density diffusion
 /// ([`terms::diffusion`], with Antuono's term `antuono` if on; apart when the free-surface band
 /// switches it); a boundary neighbour (`wall = Some((vu, vw))`, the velocity its viscous term
-/// sees: the wall's own, or with mDBC free slip its mirror of the fluid's) adds none. Written
+/// sees: the wall's own, or with mDBC free slip its mirror of the fluid's) adds none. With the
+/// reconstructed viscosity `recon` is the pair's smooth approach `H_ab`
+/// ([`terms::viscosity::reconstructed`], [`terms::viscosity::reconstructed_wall`]), and the
+/// viscous term sees `v_ab·r_ab − min(H_ab, 0)` instead of `v_ab·r_ab` (the time-step bound
+/// keeps `v_ab·r_ab`). Written
 /// once for `f64` and `F64x4`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
@@ -641,6 +657,7 @@ pub(super) fn pair_terms<T: Real>(
     b: Neighbour<T>,
     wall: Option<(T, T)>,
     antuono: Option<T>,
+    recon: Option<T>,
 ) -> FluidTerms<T> {
     let s = T::splat;
     let zero = s(0.0);
@@ -648,9 +665,13 @@ pub(super) fn pair_terms<T: Real>(
     let (ua, wa, ra) = (s(acc.ua), s(acc.wa), s(acc.ra));
     let dot = (ua - b.u) * dx + (wa - b.w) * dz;
     let dotc = (ua - b.u) * cx + (wa - b.w) * cz;
-    let dotv = match wall {
-        Some((vu, vw)) => (ua - vu) * dx + (wa - vw) * dz,
-        None => dot,
+    let dotv = match (wall, recon) {
+        (Some((vu, vw)), h) => {
+            let d = (ua - vu) * dx + (wa - vw) * dz;
+            h.map_or(d, |h| d - h.neg_part())
+        }
+        (None, Some(hab)) => dot - hab.neg_part(),
+        (None, None) => dot,
     };
     let inv = s(1.0) / (r2 + s(c.eta2));
     let sp = kf * terms::pressure::pair(s(acc.mira), s(acc.pa), b.pres, b.irho);
@@ -702,6 +723,9 @@ pub struct FluidWall<'a> {
     pub vw: &'a [f64],
     /// Whether CCSPH corrects the gradient.
     pub ccsph: bool,
+    /// Whether the viscous term takes the reconstructed form, from the fluid particle's
+    /// velocity gradient alone ([`terms::viscosity::reconstructed_wall`]).
+    pub recon: bool,
 }
 
 impl Pair for FluidWall<'_> {
@@ -715,6 +739,7 @@ impl Pair for FluidWall<'_> {
             vu: &self.vu[r.clone()],
             vw: &self.vw[r],
             ccsph: self.ccsph,
+            recon: self.recon,
         }
     }
 
@@ -743,12 +768,26 @@ impl Pair for FluidWall<'_> {
             (dx, dz)
         };
         let vw = Some((self.vu[j], self.vw[j]));
-        let t = pair_terms(&self.c, acc, dx, dz, r2, (cx, cz), f.neighbour(j), vw, None);
+        let recon = self
+            .recon
+            .then(|| terms::viscosity::reconstructed_wall(acc.sa, dx, dz));
+        let t = pair_terms(
+            &self.c,
+            acc,
+            dx,
+            dz,
+            r2,
+            (cx, cz),
+            f.neighbour(j),
+            vw,
+            None,
+            recon,
+        );
         t.add_to(&self.c, &mut acc.o, false);
     }
 
-    /// Without CCSPH (the default) the four lanes' terms at once in AVX2 lanes, summed lane by
-    /// lane as [`Pair::add`] would.
+    /// Without CCSPH and the reconstructed viscosity (the defaults) the four lanes' terms at
+    /// once in AVX2 lanes, summed lane by lane as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn add4(
@@ -760,7 +799,7 @@ impl Pair for FluidWall<'_> {
         r2: &[f64; 4],
         keep: u32,
     ) {
-        if self.ccsph {
+        if self.ccsph || self.recon {
             add_each(self, acc, j0, dx, dz, r2, keep);
             return;
         }
@@ -774,7 +813,18 @@ impl Pair for FluidWall<'_> {
                 (F64x4::load(&self.vu[j0..]), F64x4::load(&self.vw[j0..])),
             )
         };
-        let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, Some(vv), None);
+        let t = pair_terms(
+            &self.c,
+            acc,
+            vdx,
+            vdz,
+            vr2,
+            (vdx, vdz),
+            b,
+            Some(vv),
+            None,
+            None,
+        );
         add_lanes(&mut acc.o, &t, keep);
     }
 }
@@ -1119,6 +1169,7 @@ mod tests {
                         nb: 0,
                         kgc,
                         grad,
+                        vgrad: &[],
                     };
                     let (vu, vw) = (&c[3], &c[2]);
                     let fw = FluidWall {
@@ -1127,6 +1178,7 @@ mod tests {
                         vu,
                         vw,
                         ccsph: false,
+                        recon: false,
                     };
                     for a in [0usize, 5, 17] {
                         ranges_agree(&ff, &fw, &g, a, seed);

@@ -52,7 +52,9 @@ use super::single::{self, Fields32};
 use super::terms;
 use super::vegetation::VegetationDrag;
 use super::view::View;
-use crate::case::flume::{BoundaryModel, Damping, Diffusion, Flume, Numerics, PairPrecision, Slip};
+use crate::case::flume::{
+    BoundaryModel, Damping, Diffusion, Flume, Numerics, PairPrecision, Slip, ViscosityForm,
+};
 use crate::wavemaker::Paddle;
 use crate::G;
 use rayon::prelude::*;
@@ -83,6 +85,10 @@ pub struct Params {
     pub fourtakas: bool,
     /// Whether the linear part is subtracted by renormalised gradients (Antuono).
     pub antuono: bool,
+    /// The viscosity's reconstructed form ([`terms::viscosity`]); absent in records made
+    /// before it existed.
+    #[serde(default)]
+    pub recon: bool,
     /// Kernel-gradient correction of the pressure and continuity terms (CCSPH).
     pub ccsph: bool,
     /// Below this determinant of the correction tensor a particle is left uncorrected.
@@ -135,6 +141,7 @@ impl Params {
             diff_k,
             fourtakas: num.diffusion == Diffusion::Fourtakas,
             antuono: num.diffusion == Diffusion::Antuono,
+            recon: num.viscosity_form == ViscosityForm::Reconstructed,
             ccsph: num.ccsph_min_det.is_some(),
             ccsph_min_det: num.ccsph_min_det.unwrap_or(0.65),
             single: num.pair_precision == PairPrecision::F32,
@@ -399,6 +406,9 @@ pub struct Simulation {
     grad: Vec<(f64, f64)>,
     // Kernel-gradient correction tensors of the fluid (CCSPH), (xx, xz, zz).
     kgc: Vec<[f64; 3]>,
+    // Symmetric parts of the fluid's renormalised velocity gradients (reconstructed viscosity),
+    // (xx, xz, zz).
+    vgrad: Vec<[f64; 3]>,
     // Forces.
     fout: Vec<FluidOut>,
     bdrho: Vec<f64>,
@@ -475,6 +485,7 @@ impl Simulation {
             piston_ax: 0.0,
             grad: Vec::new(),
             kgc: Vec::new(),
+            vgrad: Vec::new(),
             fout: Vec::new(),
             bdrho: Vec::new(),
             start_b: Vec::new(),
@@ -653,6 +664,9 @@ impl Simulation {
             if s.par.antuono {
                 s.density_gradients();
             }
+            if s.par.recon {
+                s.velocity_gradients();
+            }
         });
         if self.par.single {
             self.timed(Stage::Pressures, |s| {
@@ -714,12 +728,14 @@ impl Simulation {
             if par.ccsph { &self.kgc } else { &[] },
             if par.antuono { &self.grad } else { &[] },
         );
+        let vgrad: &[[f64; 3]] = if par.recon { &self.vgrad } else { &[] };
         let ff = FluidFluid {
             f,
             c,
             nb,
             kgc,
             grad,
+            vgrad,
         };
         let fw = FluidWall {
             f,
@@ -727,6 +743,7 @@ impl Simulation {
             vu: &self.vu,
             vw: &self.vw,
             ccsph: par.ccsph,
+            recon: par.recon,
         };
         let (sb, sf) = (&self.start_b, &self.start_f);
         let f32s = self.narrow.fields(f.x, f.z);
@@ -735,6 +752,9 @@ impl Simulation {
             let ka = kgc.get(a - nb).copied().unwrap_or([1.0, 0.0, 1.0]);
             let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
             let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
+            if let Some(&sa) = vgrad.get(a - nb) {
+                acc.sa = sa;
+            }
             let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
             let cols = ranges.map(|(lo, hi)| {
                 (
@@ -958,6 +978,63 @@ impl Simulation {
         grad.resize(n - nb, (0.0, 0.0));
         par_fill(&mut grad, nb, gradient);
         self.grad = grad;
+    }
+
+    /// The symmetric part `S = ½(G + Gᵀ)` of every fluid particle's renormalised velocity
+    /// gradient `G = g M⁻¹` over its fluid neighbours, `g = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab`,
+    /// `M = Σ_b V_b r_ba ⊗ ∇_a W_ab` (exact for a linear field), stored as (xx, xz, zz), for the
+    /// reconstructed viscosity ([`terms::viscosity::reconstructed`]); zero where `M` is singular
+    /// (an isolated particle), which leaves the plain term there.
+    fn velocity_gradients(&mut self) {
+        let nb = self.p.nb;
+        let n = self.p.len();
+        let par = self.par;
+        let grid = self.grid;
+        let k = &par.kernel;
+        let m = par.mass;
+        let (x, z, u, w, irho) = (&self.p.x, &self.p.z, &self.p.u, &self.p.w, &self.inv_rho);
+        let sf = &self.start_f;
+        let gradient = |a: usize| -> [f64; 3] {
+            let (xa, za, ua, wa) = (x[a], z[a], u[a], w[a]);
+            // With ∇_a W = F r_ab and r_ba = −r_ab: M = −Σ F V r_ab ⊗ r_ab (symmetric),
+            // g_ij = Σ (v_b − v_a)_i F V r_ab,j.
+            let (mut mxx, mut mxz, mut mzz) = (0.0, 0.0, 0.0);
+            let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
+            let (ranges, nr) = grid.ranges(xa, za);
+            for &(lo, hi) in &ranges[..nr] {
+                for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
+                    let (dx, dz) = (xa - x[j], za - z[j]);
+                    let r2 = dx * dx + dz * dz;
+                    if r2 >= k.support2 || r2 == 0.0 {
+                        continue;
+                    }
+                    let fv = k.f(r2.sqrt()) * m * irho[j];
+                    mxx -= fv * dx * dx;
+                    mxz -= fv * dx * dz;
+                    mzz -= fv * dz * dz;
+                    let (du, dw) = ((u[j] - ua) * fv, (w[j] - wa) * fv);
+                    gxx += du * dx;
+                    gxz += du * dz;
+                    gzx += dw * dx;
+                    gzz += dw * dz;
+                }
+            }
+            let det = mxx * mzz - mxz * mxz;
+            if det <= 1e-6 * (mxx + mzz) * (mxx + mzz) {
+                return [0.0; 3];
+            }
+            // G = g M⁻¹, M⁻¹ = [[mzz, −mxz], [−mxz, mxx]] / det.
+            let (ixx, ixz, izz) = (mzz / det, -mxz / det, mxx / det);
+            let g_xx = gxx * ixx + gxz * ixz;
+            let g_xz = gxx * ixz + gxz * izz;
+            let g_zx = gzx * ixx + gzz * ixz;
+            let g_zz = gzx * ixz + gzz * izz;
+            [g_xx, 0.5 * (g_xz + g_zx), g_zz]
+        };
+        let mut vgrad = std::mem::take(&mut self.vgrad);
+        vgrad.resize(n - nb, [0.0; 3]);
+        par_fill(&mut vgrad, nb, gradient);
+        self.vgrad = vgrad;
     }
 
     /// The time step from the current forces (Monaghan & Kos 1999, as DualSPHysics).

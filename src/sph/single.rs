@@ -419,7 +419,7 @@ pub fn fluid<L: Lanes8>(
                 } else {
                     None
                 };
-                let t = pair_terms(c, acc, dx, dz, r2, (dx, dz), b, vv, None);
+                let t = pair_terms(c, acc, dx, dz, r2, (dx, dz), b, vv, None, None);
                 ax = ax + t.ax.masked(m);
                 az = az + t.az.masked(m);
                 drho = drho + t.drho.masked(m);
@@ -698,6 +698,7 @@ mod tests {
                     nb: 0,
                     kgc: &[],
                     grad: &[],
+                    vgrad: &[],
                 };
                 let fw = FluidWall {
                     f,
@@ -705,6 +706,7 @@ mod tests {
                     vu,
                     vw,
                     ccsph: false,
+                    recon: false,
                 };
                 let (mut got, mut want) = (Vec::new(), Vec::new());
                 for a in [0usize, 5, 17, 100, 150] {

@@ -6,6 +6,28 @@
 //!
 //! added to the momentum equation as `− Σ_b m_b Π_ab ∇_a W_ab`. The same `μ_ab` bounds the
 //! viscous time step (Monaghan & Kos 1999).
+//!
+//! **Reconstructed form** (`[numerics] viscosity_form = "reconstructed"`; off by default). The
+//! term above acts on the whole approach velocity of a pair, so on a smooth wave's orbital
+//! motion as much as on particle noise: it damps a wave as a kinematic viscosity `α h c0 / 8`
+//! would (Lamb's `2νk²`; `docs/studies/artificial_viscosity/`). Rosswog (2015, MNRAS 448,
+//! 3628–3664) and Frontiere, Raskin & Owen (2017, J. Comput. Phys. 332, 160–209, CRKSPH) let the
+//! dissipative terms see only what a slope-limited linear reconstruction of the velocity to the
+//! pair's midpoint leaves of the jump. meadow applies that idea to the projected approach:
+//! with `S` the symmetric part of a particle's renormalised velocity gradient (fluid neighbours;
+//! `G = g M⁻¹`, `g = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab`, `M = Σ_b V_b r_ba ⊗ ∇_a W_ab`, exact for a
+//! linear field, as Antuono's density gradients of [`super::diffusion`]), each side predicts the
+//! pair's approach `q_a = r_ab·S_a r_ab`, `q_b = r_ab·S_b r_ab` (for a linear field both equal
+//! `v_ab·r_ab`), and the van Leer (1974) limiter of the two slopes, `φ = 4 q_a q_b/(q_a + q_b)²`
+//! (0 where they disagree in sign), gives the smooth part `H_ab = ½ φ (q_a + q_b) = 2 q_a q_b /
+//! (q_a + q_b)`, their harmonic mean ([`reconstructed`]). The viscous term then takes
+//! `v_ab·r_ab − min(H_ab, 0)` in place of `v_ab·r_ab`: the part of an approach the smooth field
+//! does not explain. It stays symmetric in a, b (momentum is conserved) and dissipative: it
+//! acts only on approaching pairs and never on more than their whole approach. A fluid–wall
+//! pair takes the fluid particle's prediction alone, `H_ab = q_a` ([`reconstructed_wall`]; the
+//! wall's velocity, its own or its free-slip mirror of the fluid's, has no gradient of its own).
+//! This pair form is meadow's; the two papers reconstruct each velocity component in their
+//! Riemann-type dissipation.
 use crate::sph::lanes::Real;
 
 /// `−m Π_ab`, which times `F r_ab` is the pair's viscous acceleration of `a`; zero for
@@ -16,8 +38,78 @@ pub fn pair<T: Real>(cv: T, dot: T, inv: T, rho_a: T, rho_b: T) -> T {
     cv * dot.neg_part() * inv / (rho_a + rho_b)
 }
 
+/// The smooth part `H_ab` of a pair's approach `v_ab·r_ab` under the reconstructed form (module
+/// doc): the harmonic mean `2 q_a q_b/(q_a + q_b)` of the approaches `q = r_ab·S r_ab` that the
+/// two particles' velocity-gradient symmetric parts `sa`, `sb` = (xx, xz, zz) predict for
+/// `r_ab = (dx, dz)`, and 0 where they disagree in sign (the van Leer limiter).
+#[inline(always)]
+pub fn reconstructed(sa: [f64; 3], sb: [f64; 3], dx: f64, dz: f64) -> f64 {
+    let (xx, xz, zz) = (dx * dx, 2.0 * dx * dz, dz * dz);
+    let qa = sa[0] * xx + sa[1] * xz + sa[2] * zz;
+    let qb = sb[0] * xx + sb[1] * xz + sb[2] * zz;
+    if qa * qb > 0.0 {
+        2.0 * qa * qb / (qa + qb)
+    } else {
+        0.0
+    }
+}
+
+/// The smooth part of a fluid–wall pair's approach under the reconstructed form: the fluid
+/// particle's prediction `q_a = r_ab·S_a r_ab` (module doc).
+#[inline(always)]
+pub fn reconstructed_wall(sa: [f64; 3], dx: f64, dz: f64) -> f64 {
+    sa[0] * dx * dx + 2.0 * sa[1] * dx * dz + sa[2] * dz * dz
+}
+
 /// The kinematic viscosity the term acts as in 2D, `ν = α h c0 / (2(d + 2)) = α h c0 / 8`
 /// (Monaghan 2005, Rep. Prog. Phys. 68, 1703) [m²/s].
 pub fn equivalent_nu(alpha: f64, h: f64, c0: f64) -> f64 {
     alpha * h * c0 / 8.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A linear velocity field `v = G x` (any G): both sides predict the pair's approach exactly,
+    /// so the smooth part is the whole of `v_ab·r_ab` and the reconstructed term sees nothing.
+    #[test]
+    fn a_linear_field_is_all_smooth() {
+        let g = [[0.3, -1.1], [0.7, -0.2]];
+        let s = [g[0][0], 0.5 * (g[0][1] + g[1][0]), g[1][1]];
+        for (xa, xb) in [([0.1, 0.2], [0.13, 0.18]), ([0.0, 0.0], [-0.02, 0.05])] {
+            let v = |x: [f64; 2]| {
+                [
+                    g[0][0] * x[0] + g[0][1] * x[1],
+                    g[1][0] * x[0] + g[1][1] * x[1],
+                ]
+            };
+            let (va, vb) = (v(xa), v(xb));
+            let (dx, dz) = (xa[0] - xb[0], xa[1] - xb[1]);
+            let dot = (va[0] - vb[0]) * dx + (va[1] - vb[1]) * dz;
+            let h = reconstructed(s, s, dx, dz);
+            assert!((h - dot).abs() <= 1e-15 * dot.abs().max(1e-30), "{h} {dot}");
+        }
+    }
+
+    /// Symmetric in the two particles, zero when their predictions disagree in sign, and
+    /// between the smaller prediction and twice it when they agree (a harmonic mean).
+    #[test]
+    fn limiter_is_symmetric_and_bounded() {
+        let (sa, sb) = ([1.0, 0.2, -0.3], [0.4, -0.1, 0.5]);
+        for (dx, dz) in [(0.01, 0.0), (0.0, 0.01), (0.007, -0.007), (0.003, 0.009)] {
+            let (h1, h2) = (reconstructed(sa, sb, dx, dz), reconstructed(sb, sa, dx, dz));
+            assert_eq!(h1, h2);
+            let q = |s: [f64; 3]| s[0] * dx * dx + 2.0 * s[1] * dx * dz + s[2] * dz * dz;
+            let (qa, qb) = (q(sa), q(sb));
+            if qa * qb <= 0.0 {
+                assert_eq!(h1, 0.0);
+            } else {
+                let m = qa.abs().min(qb.abs());
+                assert!(h1.signum() == qa.signum() && h1.abs() >= m && h1.abs() <= 2.0 * m);
+            }
+        }
+        // dz-only pair: qa = -0.3e-4, qb = 0.5e-4 disagree.
+        assert_eq!(reconstructed(sa, sb, 0.0, 0.01), 0.0);
+    }
 }
