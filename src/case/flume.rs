@@ -414,6 +414,16 @@ pub enum PairPrecision {
 ///   undamped (the closed tank's kinetic energy grows at h/dp 12 while its mode decays, and at
 ///   h/dp 8 the mode grows over the test's ten periods), so α stays until long runs show that
 ///   disorder does not matter (`docs/studies/artificial_viscosity/`).
+/// - **Viscosity form: Monaghan's** (`viscosity_form = "monaghan"`, the default). The
+///   reconstructed form (`"reconstructed"`, [`crate::sph::terms::viscosity`]) lets the term act
+///   only on what a limited linear reconstruction of the velocity leaves of a pair's approach:
+///   at α 0.001 the T 1.2 s wave of `validation/regular_generation` arrives within 3 % at every
+///   gauge 1–10 m (+1.1 … −2.9 %, against +0.6 … −5.5 % with Monaghan's form and +0.8 … −3.8 %
+///   without viscosity), the T 0.8 s wave loses 1.2 %/m instead of 2.65, and the closed tank's
+///   mode loses half as much while its disorder is damped (`docs/studies/artificial_viscosity/`).
+///   It is not the default yet: its terms exist in `f64` without AVX2 lanes only (about 3× the
+///   cost per particle-step of the default), and the T 2 s waves, the JONSWAP sea and the dam
+///   break have not been re-run with it.
 /// - **Particle shifting off** (`shifting = 0`; [`crate::sph::terms::shifting`]). With A = 2 and
 ///   the surface band left unshifted it removes the T = 2 s wave's loss along the flume (0.45 →
 ///   0.06 %/m at h/dp 12) but lowers the generated wave by 0.8 % and does not help a T = 1.2 s
