@@ -286,7 +286,7 @@ fn standing_wave_loses_no_more_than_its_viscosity() {
 /// (Lamb's rate of the plain form's ν 8.2 %/m).
 #[test]
 fn reconstructed_viscosity_spares_a_smooth_wave() {
-    use meadow::case::flume::{PairPrecision, ViscosityForm};
+    use meadow::case::flume::ViscosityForm;
     let wave = meadow::sph::standing_wave::StandingWave {
         period: 1.2,
         depth: 0.5,
@@ -299,7 +299,6 @@ fn reconstructed_viscosity_spares_a_smooth_wave() {
             coefsound: 10.0,
             viscosity: 0.01,
             viscosity_form: form,
-            pair_precision: PairPrecision::F64,
             ..Numerics::default()
         };
         let d = pool(1).install(|| wave.run(&num)).unwrap();
@@ -492,16 +491,13 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
 }
 
 /// With the reconstructed viscosity (`numerics.viscosity_form = "reconstructed"`, its velocity
-/// gradients an extra gather per force evaluation) 1 and 2 threads give bitwise the same state
-/// after 300 steps, the mass is unchanged, and the option is in use (the state differs from the
-/// plain form's in `f64`).
+/// gradients an extra gather per force evaluation), in `f32` and in `f64`: 1 and 2 threads give
+/// bitwise the same state after 300 steps, the mass is unchanged, the option is in use (the state
+/// differs from the plain form's), and the two precisions integrate the same flow (positions
+/// within 10⁻⁴ dp after those steps, as for the plain form).
 #[test]
 fn reconstructed_viscosity_is_bitwise_reproducible() {
     use meadow::case::flume::{PairPrecision, ViscosityForm};
-    let mut plain = small_wave_case(1.0);
-    plain.numerics.pair_precision = PairPrecision::F64;
-    let mut case = plain.clone();
-    case.numerics.viscosity_form = ViscosityForm::Reconstructed;
     let run = |c: &meadow::case::Case, n: usize| {
         pool(n).install(|| {
             let mut sim = meadow::run::simulation_for(c).unwrap();
@@ -513,13 +509,30 @@ fn reconstructed_viscosity_is_bitwise_reproducible() {
             sim.p
         })
     };
-    let (a, b) = (run(&case, 1), run(&case, 2));
-    assert_eq!(a, b, "1 vs 2 threads");
-    let c = run(&plain, 2);
-    assert!(
-        a.x.iter().zip(&c.x).any(|(p, q)| p != q),
-        "option not in use"
-    );
+    let mut states = Vec::new();
+    for precision in [PairPrecision::F32, PairPrecision::F64] {
+        let mut plain = small_wave_case(1.0);
+        plain.numerics.pair_precision = precision;
+        let mut case = plain.clone();
+        case.numerics.viscosity_form = ViscosityForm::Reconstructed;
+        let (a, b) = (run(&case, 1), run(&case, 2));
+        assert_eq!(a, b, "{precision:?}: 1 vs 2 threads");
+        let c = run(&plain, 2);
+        assert!(
+            a.x.iter().zip(&c.x).any(|(p, q)| p != q),
+            "{precision:?}: option not in use"
+        );
+        states.push(a);
+    }
+    let dev = states[0]
+        .x
+        .iter()
+        .zip(&states[1].x)
+        .chain(states[0].z.iter().zip(&states[1].z))
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    eprintln!("reconstructed: f32 positions at most {dev:.2e} m from f64 after 300 steps");
+    assert!(dev < 1e-4 * 0.02, "f32 positions {dev} m from f64");
 }
 
 /// With the pair terms in `f32` (`numerics.pair_precision = "f32"`), for mDBC and dynamic
@@ -607,6 +620,17 @@ fn run_and_resume(case: &meadow::case::Case) -> (meadow::run::RunSummary, Vec<u8
 fn f64_resume_equals_uninterrupted_run() {
     let mut case = small_wave_case(0.6);
     case.numerics.pair_precision = meadow::case::flume::PairPrecision::F64;
+    let (_, full, again) = run_and_resume(&case);
+    assert_eq!(full, again);
+}
+
+/// With the reconstructed viscosity (velocity gradients made at each step's first force
+/// evaluation and reused, sorted, at its second) a run resumed from its checkpoint at 0.36 s
+/// (1 thread after 2) ends with byte for byte the gauges of the uninterrupted run.
+#[test]
+fn reconstructed_resume_equals_uninterrupted_run() {
+    let mut case = small_wave_case(0.6);
+    case.numerics.viscosity_form = meadow::case::flume::ViscosityForm::Reconstructed;
     let (_, full, again) = run_and_resume(&case);
     assert_eq!(full, again);
 }
@@ -1473,9 +1497,8 @@ fn unwritten_walls_are_mdbc_with_free_slip() {
     );
 }
 
-/// `pair_precision`: `f32` when unwritten, `f64` when asked; with the three options whose terms
-/// exist only in `f64` (CCSPH, Antuono's diffusion, the reconstructed viscosity) the unwritten
-/// default is `f64` and an
+/// `pair_precision`: `f32` when unwritten, `f64` when asked; with the two options whose terms
+/// exist only in `f64` (CCSPH and Antuono's diffusion) the unwritten default is `f64` and an
 /// explicit `f32` is refused, with an error naming the field and what to do. A run record
 /// without the field (made before it existed) reads as `f64`, so `--reuse` does not take it for
 /// a run of the present default.
@@ -1488,11 +1511,7 @@ fn pair_precision_defaults_to_f32_and_refuses_it_with_f64_only_options() {
         resolve("pair_precision = \"f64\"").unwrap().pair_precision,
         PairPrecision::F64
     );
-    for other in [
-        "ccsph_min_det = 0.65",
-        "diffusion = \"antuono\"",
-        "viscosity_form = \"reconstructed\"",
-    ] {
+    for other in ["ccsph_min_det = 0.65", "diffusion = \"antuono\""] {
         assert_eq!(resolve(other).unwrap().pair_precision, PairPrecision::F64);
         let e = resolve(&format!("pair_precision = \"f32\"\n{other}"))
             .unwrap_err()

@@ -421,9 +421,11 @@ pub enum PairPrecision {
 ///   gauge 1–10 m (+1.1 … −2.9 %, against +0.6 … −5.5 % with Monaghan's form and +0.8 … −3.8 %
 ///   without viscosity), the T 0.8 s wave loses 1.2 %/m instead of 2.65, and the closed tank's
 ///   mode loses half as much while its disorder is damped (`docs/studies/artificial_viscosity/`).
-///   It is not the default yet: its terms exist in `f64` without AVX2 lanes only (about 3× the
-///   cost per particle-step of the default), and the T 2 s waves, the JONSWAP sea and the dam
-///   break have not been re-run with it.
+///   It costs 1.33× the default's time per particle-step (`meadow bench --preset validation
+///   --viscosity-form reconstructed`, one thread: 0.70 M against 0.94 M particle-steps/s; the
+///   velocity gradients are one more gather per step, the reconstruction ~20 % more pair
+///   arithmetic). It is not the default yet: the T 2 s waves, the JONSWAP sea, the dam break and
+///   the quick tier have not been re-run with it.
 /// - **Particle shifting off** (`shifting = 0`; [`crate::sph::terms::shifting`]). With A = 2 and
 ///   the surface band left unshifted it removes the T = 2 s wave's loss along the flume (0.45 →
 ///   0.06 %/m at h/dp 12) but lowers the generated wave by 0.8 % and does not help a T = 1.2 s
@@ -446,8 +448,7 @@ pub struct NumericsFile {
     /// Monaghan artificial-viscosity α (default 0.001).
     pub viscosity: Option<f64>,
     /// `monaghan` (default) or `reconstructed`: the viscosity acting only on what a limited
-    /// linear reconstruction of the velocity leaves (`crate::sph::terms::viscosity`; f64 pair
-    /// terms only).
+    /// linear reconstruction of the velocity leaves (`crate::sph::terms::viscosity`).
     pub viscosity_form: Option<ViscosityForm>,
     /// `fourtakas` (default), `molteni` or `none`.
     pub diffusion: Option<Diffusion>,
@@ -628,8 +629,7 @@ impl NumericsFile {
                 // The default: f32 where the f32 pair terms exist, f64 with the two options
                 // that have f64 terms only.
                 None if self.ccsph_min_det.is_some()
-                    || self.diffusion == Some(Diffusion::Antuono)
-                    || self.viscosity_form == Some(ViscosityForm::Reconstructed) =>
+                    || self.diffusion == Some(Diffusion::Antuono) =>
                 {
                     PairPrecision::F64
                 }
@@ -648,16 +648,6 @@ impl NumericsFile {
                         "f32",
                         "is not available with numerics.diffusion = \"antuono\" (f64 only): use \
                          \"f64\" or another diffusion",
-                    ))
-                }
-                Some(PairPrecision::F32)
-                    if self.viscosity_form == Some(ViscosityForm::Reconstructed) =>
-                {
-                    return Err(CaseError::new(
-                        "numerics.pair_precision",
-                        "f32",
-                        "is not available with numerics.viscosity_form = \"reconstructed\" (f64 \
-                         only): use \"f64\" or the \"monaghan\" form",
                     ))
                 }
                 Some(p) => p,

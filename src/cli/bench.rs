@@ -3,7 +3,7 @@
 //! the 10 m × 0.5 m second-order JONSWAP flume with DualSPHysics' numerics, the case meadow is
 //! compared with DualSPHysics on; `validation` is ~8,000 particles of regular waves with the
 //! numerics `validation/regular_generation` runs (mDBC free-slip walls, coefh 2.0, coefsound 10).
-use crate::case::flume::PairPrecision;
+use crate::case::flume::{PairPrecision, ViscosityForm};
 use crate::case::Case;
 use crate::run::{bench_case, simulation_for, validation_bench_case, VALIDATION_BENCH_DP};
 use crate::sph::integrator::StageTimes;
@@ -31,7 +31,7 @@ pub struct Args {
     #[arg(long)]
     pub max_steps: Option<u64>,
     /// Print JSON (`preset, dp, particles, steps, simulated_seconds, wall_seconds, particle_steps_per_second,
-    /// threads, precision`).
+    /// threads, precision, viscosity_form`).
     #[arg(long)]
     pub json: bool,
     /// Also time each stage of the step (sort, wall states, pressures, fluid forces, updates, …)
@@ -44,6 +44,20 @@ pub struct Args {
     /// default; eight neighbours per AVX2 register, as DualSPHysics computes) or `f64` (four).
     #[arg(long, value_enum, default_value_t = Precision::F32)]
     pub precision: Precision,
+    /// The artificial viscosity's form (`[numerics] viscosity_form`): `monaghan` (the case
+    /// files' default) or `reconstructed` (`crate::sph::terms::viscosity`).
+    #[arg(long, value_enum, default_value_t = Form::Monaghan)]
+    pub viscosity_form: Form,
+}
+
+/// `--viscosity-form`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Form {
+    /// Monaghan's form on the whole approach of a pair.
+    Monaghan,
+    /// On what a limited linear reconstruction of the velocity leaves of it.
+    Reconstructed,
 }
 
 /// `--precision`.
@@ -114,13 +128,16 @@ pub struct BenchResult {
     pub threads: usize,
     /// The pair terms' number type.
     pub precision: Precision,
+    /// The artificial viscosity's form.
+    pub viscosity_form: Form,
     /// Wall seconds per stage (with `--stages`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stages: Option<StageTimes>,
 }
 
 /// Run the `preset` case at `dp` for `duration` simulated seconds (or `max_steps`) on
-/// `threads` (`stages`: with the stage timers on), with the pair terms in `precision`.
+/// `threads` (`stages`: with the stage timers on), with the pair terms in `precision` and the
+/// artificial viscosity in `form`.
 #[allow(clippy::too_many_arguments)]
 pub fn measure(
     preset: Preset,
@@ -130,6 +147,7 @@ pub fn measure(
     max_steps: Option<u64>,
     stages: bool,
     precision: Precision,
+    form: Form,
 ) -> anyhow::Result<BenchResult> {
     if !(dp.is_finite() && (0.002..=0.05).contains(&dp)) {
         anyhow::bail!("option --dp = {dp}: must lie in [0.002, 0.05] m");
@@ -145,6 +163,10 @@ pub fn measure(
     case.numerics.pair_precision = match precision {
         Precision::F64 => PairPrecision::F64,
         Precision::F32 => PairPrecision::F32,
+    };
+    case.numerics.viscosity_form = match form {
+        Form::Monaghan => ViscosityForm::Monaghan,
+        Form::Reconstructed => ViscosityForm::Reconstructed,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -167,6 +189,7 @@ pub fn measure(
             particle_steps_per_second: sim.len() as f64 * sim.clock.step as f64 / wall,
             threads,
             precision,
+            viscosity_form: form,
             stages: sim.stage_times(),
         })
     })
@@ -183,13 +206,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.max_steps,
         args.stages,
         args.precision,
+        args.viscosity_form,
     )?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
         println!(
-            "bench {} dp = {} ({:?} pair terms): {} particles, {} steps, {:.3} s simulated, {:.2} s wall, {:.3e} particle-steps/s on {} threads",
-            r.preset.name(), dp, r.precision, r.particles, r.steps, r.simulated_seconds, r.wall_seconds, r.particle_steps_per_second, r.threads
+            "bench {} dp = {} ({:?} pair terms, {:?} viscosity): {} particles, {} steps, {:.3} s simulated, {:.2} s wall, {:.3e} particle-steps/s on {} threads",
+            r.preset.name(), dp, r.precision, r.viscosity_form, r.particles, r.steps, r.simulated_seconds, r.wall_seconds, r.particle_steps_per_second, r.threads
         );
         if let Some(st) = &r.stages {
             print!("{}", stage_table(st, r.wall_seconds, r.steps));

@@ -346,6 +346,10 @@ pub struct Consts {
     /// Whether density diffusion is summed apart (`FluidOut::ddif`) to be switched off in the
     /// free-surface band.
     pub surf: bool,
+    /// Whether the viscous term takes the reconstructed form ([`terms::viscosity`]): fluid
+    /// pairs from both particles' velocity gradients, fluid–wall pairs from the fluid
+    /// particle's ([`terms::viscosity::reconstructed_wall`]).
+    pub recon: bool,
 }
 
 /// Forces on a fluid particle (acceleration, density rate, viscous dt bound). `repr(C)`: the
@@ -457,9 +461,9 @@ pub struct FluidFluid<'a> {
     pub kgc: &'a [[f64; 3]],
     /// Renormalised density gradients of the fluid (empty without Antuono's diffusion).
     pub grad: &'a [(f64, f64)],
-    /// Symmetric parts of the fluid's renormalised velocity gradients (empty without the
-    /// reconstructed viscosity).
-    pub vgrad: &'a [[f64; 3]],
+    /// Symmetric parts of the fluid's renormalised velocity gradients, the columns xx, xz, zz
+    /// (empty without the reconstructed viscosity).
+    pub vgrad: [&'a [f64]; 3],
 }
 
 /// `v[r − first]`, or `v` if it is empty (a term that is off).
@@ -484,7 +488,7 @@ impl Pair for FluidFluid<'_> {
             nb: 0,
             kgc: part_of(self.kgc, r.clone(), self.nb),
             grad: part_of(self.grad, r.clone(), self.nb),
-            vgrad: part_of(self.vgrad, r, self.nb),
+            vgrad: self.vgrad.map(|v| part_of(v, r.clone(), self.nb)),
         }
     }
 
@@ -518,8 +522,10 @@ impl Pair for FluidFluid<'_> {
             let gdot = (ga.0 + gb.0) * dx + (ga.1 + gb.1) * dz;
             terms::diffusion::antuono_pair(self.c.km, f.irho[j], gdot)
         });
-        let recon = (!self.vgrad.is_empty())
-            .then(|| terms::viscosity::reconstructed(acc.sa, self.vgrad[j - self.nb], dx, dz));
+        let recon = self.c.recon.then(|| {
+            let sb = self.vgrad.map(|v| v[j - self.nb]);
+            terms::viscosity::reconstructed(acc.sa, sb, dx, dz)
+        });
         let t = pair_terms(
             &self.c,
             acc,
@@ -535,8 +541,7 @@ impl Pair for FluidFluid<'_> {
         t.add_to(&self.c, &mut acc.o, true);
     }
 
-    /// Without CCSPH, Antuono's term and the reconstructed viscosity (the defaults) the four
-    /// lanes' terms are evaluated at
+    /// Without CCSPH and Antuono's term (the defaults) the four lanes' terms are evaluated at
     /// once in AVX2 lanes (`F64x4`: the same IEEE operations, so the same bits per lane), then
     /// summed lane by lane in increasing `k`, as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
@@ -550,7 +555,7 @@ impl Pair for FluidFluid<'_> {
         r2: &[f64; 4],
         keep: u32,
     ) {
-        if !(self.kgc.is_empty() && self.grad.is_empty() && self.vgrad.is_empty()) {
+        if !(self.kgc.is_empty() && self.grad.is_empty()) {
             add_each(self, acc, j0, dx, dz, r2, keep);
             return;
         }
@@ -563,7 +568,23 @@ impl Pair for FluidFluid<'_> {
                 self.f.neighbour4(j0),
             )
         };
-        let t = pair_terms(&self.c, acc, vdx, vdz, vr2, (vdx, vdz), b, None, None, None);
+        let recon = self.c.recon.then(|| {
+            // SAFETY: as above (the gradient columns are sliced as the other arrays).
+            let sb = self.vgrad.map(|v| unsafe { F64x4::load(&v[j0..]) });
+            terms::viscosity::reconstructed(acc.sa.map(F64x4::splat), sb, vdx, vdz)
+        });
+        let t = pair_terms(
+            &self.c,
+            acc,
+            vdx,
+            vdz,
+            vr2,
+            (vdx, vdz),
+            b,
+            None,
+            None,
+            recon,
+        );
         add_lanes(&mut acc.o, &t, keep);
     }
 }
@@ -723,9 +744,6 @@ pub struct FluidWall<'a> {
     pub vw: &'a [f64],
     /// Whether CCSPH corrects the gradient.
     pub ccsph: bool,
-    /// Whether the viscous term takes the reconstructed form, from the fluid particle's
-    /// velocity gradient alone ([`terms::viscosity::reconstructed_wall`]).
-    pub recon: bool,
 }
 
 impl Pair for FluidWall<'_> {
@@ -739,7 +757,6 @@ impl Pair for FluidWall<'_> {
             vu: &self.vu[r.clone()],
             vw: &self.vw[r],
             ccsph: self.ccsph,
-            recon: self.recon,
         }
     }
 
@@ -769,6 +786,7 @@ impl Pair for FluidWall<'_> {
         };
         let vw = Some((self.vu[j], self.vw[j]));
         let recon = self
+            .c
             .recon
             .then(|| terms::viscosity::reconstructed_wall(acc.sa, dx, dz));
         let t = pair_terms(
@@ -786,8 +804,8 @@ impl Pair for FluidWall<'_> {
         t.add_to(&self.c, &mut acc.o, false);
     }
 
-    /// Without CCSPH and the reconstructed viscosity (the defaults) the four lanes' terms at
-    /// once in AVX2 lanes, summed lane by lane as [`Pair::add`] would.
+    /// Without CCSPH (the default) the four lanes' terms at once in AVX2 lanes, summed lane by
+    /// lane as [`Pair::add`] would.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn add4(
@@ -799,7 +817,7 @@ impl Pair for FluidWall<'_> {
         r2: &[f64; 4],
         keep: u32,
     ) {
-        if self.ccsph || self.recon {
+        if self.ccsph {
             add_each(self, acc, j0, dx, dz, r2, keep);
             return;
         }
@@ -813,6 +831,10 @@ impl Pair for FluidWall<'_> {
                 (F64x4::load(&self.vu[j0..]), F64x4::load(&self.vw[j0..])),
             )
         };
+        let recon = self
+            .c
+            .recon
+            .then(|| terms::viscosity::reconstructed_wall(acc.sa.map(F64x4::splat), vdx, vdz));
         let t = pair_terms(
             &self.c,
             acc,
@@ -823,7 +845,7 @@ impl Pair for FluidWall<'_> {
             b,
             Some(vv),
             None,
-            None,
+            recon,
         );
         add_lanes(&mut acc.o, &t, keep);
     }
@@ -1082,6 +1104,7 @@ mod tests {
             rhoh_per_m: if surf { 1000.0 * 9.81 / 100.0 } else { 0.0 },
             shift,
             surf,
+            recon: false,
         }
     }
 
@@ -1095,6 +1118,7 @@ mod tests {
             for pair in 0..2 {
                 let mut p = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
                 let mut v = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                (p.sa, v.sa) = (RECEIVER_S, RECEIVER_S);
                 if pair == 0 {
                     gather_plain(ff, &mut p, r.clone());
                     // SAFETY: the caller checked that the CPU has AVX2.
@@ -1122,6 +1146,7 @@ mod tests {
         let cols = [(0..9, 9..70), (70..70, 70..131), (131..134, 134..203)];
         let mut p = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
         let mut v = FluidAcc::new(f, cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+        (p.sa, v.sa) = (RECEIVER_S, RECEIVER_S);
         for (rw, rf) in &cols {
             gather_plain(fw, &mut p, rw.clone());
             gather_plain(ff, &mut p, rf.clone());
@@ -1130,10 +1155,15 @@ mod tests {
         assert_eq!(bits(&p.o), bits(&v.o), "columns: seed {seed} a {a}");
     }
 
+    /// A receiver's velocity-gradient symmetric part (read only with the reconstructed
+    /// viscosity).
+    const RECEIVER_S: [f64; 3] = [0.7, -0.2, 0.4];
+
     /// The sums [`gather_avx2`] gives (blocks of four through [`Pair::add4`], the fluid terms in
     /// AVX2 lanes) are bit for bit those of [`gather_plain`], for the fluid–fluid terms with the
-    /// free-surface band and shifting on and off, the fluid–wall terms and the ghost sums; over
-    /// ranges of every length modulo four; and [`gather_columns`] over several columns.
+    /// free-surface band and shifting on and off, with the reconstructed viscosity and without,
+    /// the fluid–wall terms and the ghost sums; over ranges of every length modulo four; and
+    /// [`gather_columns`] over several columns.
     #[test]
     fn avx2_gather_equals_the_plain_loop_bit_for_bit() {
         #[cfg(target_arch = "x86_64")]
@@ -1160,16 +1190,36 @@ mod tests {
                     k,
                     m: 0.4,
                 };
-                for (shift, surf) in [(false, false), (true, true), (true, false)] {
-                    let cs = consts(k, shift, surf);
+                // Velocity-gradient columns of the neighbours (any values, both signs).
+                let sg: [Vec<f64>; 3] = [
+                    c[2].iter().map(|u| 4.0 * u).collect(),
+                    c[3].iter().map(|w| -3.0 * w).collect(),
+                    c[2].iter().zip(&c[3]).map(|(u, w)| u - 2.0 * w).collect(),
+                ];
+                for (shift, surf, recon) in [
+                    (false, false, false),
+                    (true, true, false),
+                    (true, false, false),
+                    (false, false, true),
+                    (true, true, true),
+                ] {
+                    let cs = Consts {
+                        recon,
+                        ..consts(k, shift, surf)
+                    };
                     let (kgc, grad) = (&[][..], &[][..]);
+                    let vgrad: [&[f64]; 3] = if recon {
+                        [&sg[0], &sg[1], &sg[2]]
+                    } else {
+                        [&[]; 3]
+                    };
                     let ff = FluidFluid {
                         f,
                         c: cs,
                         nb: 0,
                         kgc,
                         grad,
-                        vgrad: &[],
+                        vgrad,
                     };
                     let (vu, vw) = (&c[3], &c[2]);
                     let fw = FluidWall {
@@ -1178,7 +1228,6 @@ mod tests {
                         vu,
                         vw,
                         ccsph: false,
-                        recon: false,
                     };
                     for a in [0usize, 5, 17] {
                         ranges_agree(&ff, &fw, &g, a, seed);

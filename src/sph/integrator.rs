@@ -322,6 +322,9 @@ struct Narrow {
     pres: Vec<f32>,
     vu: Vec<f32>,
     vw: Vec<f32>,
+    /// The velocity gradients' symmetric parts (reconstructed viscosity; zero on the
+    /// boundary), else empty.
+    s: [Vec<f32>; 3],
 }
 
 /// `dst[i] = src[i]` rounded to `f32` (element-wise, in parallel).
@@ -361,6 +364,7 @@ impl Narrow {
             rho: &self.rho,
             irho: &self.irho,
             pres: &self.pres,
+            s: [&self.s[0], &self.s[1], &self.s[2]],
         }
     }
 }
@@ -407,8 +411,8 @@ pub struct Simulation {
     // Kernel-gradient correction tensors of the fluid (CCSPH), (xx, xz, zz).
     kgc: Vec<[f64; 3]>,
     // Symmetric parts of the fluid's renormalised velocity gradients (reconstructed viscosity),
-    // (xx, xz, zz).
-    vgrad: Vec<[f64; 3]>,
+    // the columns xx, xz, zz.
+    vgrad: [Vec<f64>; 3],
     // Forces.
     fout: Vec<FluidOut>,
     bdrho: Vec<f64>,
@@ -485,7 +489,7 @@ impl Simulation {
             piston_ax: 0.0,
             grad: Vec::new(),
             kgc: Vec::new(),
-            vgrad: Vec::new(),
+            vgrad: Default::default(),
             fout: Vec::new(),
             bdrho: Vec::new(),
             start_b: Vec::new(),
@@ -612,6 +616,13 @@ impl Simulation {
                     columns.push(&mut self.w0[lo..hi]);
                     columns.push(&mut self.rho0[lo..hi]);
                 }
+                // The fluid's velocity gradients (reconstructed viscosity) follow their
+                // particles: the corrector's force evaluation reuses the predictor's.
+                if group == 1 && self.vgrad[0].len() == hi - lo {
+                    for col in self.vgrad.iter_mut() {
+                        columns.push(&mut col[..]);
+                    }
+                }
                 if self.sf.len() < columns.len() {
                     self.sf.resize_with(columns.len(), Vec::new);
                 }
@@ -653,8 +664,10 @@ impl Simulation {
     }
 
     /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary, DBC), after the stages
-    /// they read (mDBC wall states, pressures, CCSPH tensors, Antuono's gradients).
-    fn forces(&mut self) {
+    /// they read (mDBC wall states, pressures, CCSPH tensors, Antuono's gradients; with the
+    /// reconstructed viscosity the velocity gradients when `gradients`, else those of the
+    /// step's first evaluation, sorted with their particles: half a step old at the corrector).
+    fn forces(&mut self, gradients: bool) {
         self.timed(Stage::Walls, Self::walls);
         self.timed(Stage::Pressures, Self::pressures);
         self.timed(Stage::Tensors, |s| {
@@ -664,7 +677,7 @@ impl Simulation {
             if s.par.antuono {
                 s.density_gradients();
             }
-            if s.par.recon {
+            if s.par.recon && !s.par.single && gradients {
                 s.velocity_gradients();
             }
         });
@@ -672,6 +685,15 @@ impl Simulation {
             self.timed(Stage::Pressures, |s| {
                 s.narrow.all(&s.p, &s.pres, &s.inv_rho, &s.vu, &s.vw)
             });
+            if self.par.recon {
+                self.timed(Stage::Tensors, |s| {
+                    if gradients {
+                        s.velocity_gradients();
+                    } else {
+                        s.narrow_gradients();
+                    }
+                });
+            }
         }
         let (nb, n) = (self.p.nb, self.p.len());
         let mut fout = std::mem::take(&mut self.fout);
@@ -714,6 +736,7 @@ impl Simulation {
             rhoh_per_m: par.rhoh_per_m,
             shift: par.shifting > 0.0 || par.diffusion_surface > 0.0,
             surf: par.diffusion_surface > 0.0,
+            recon: par.recon,
         }
     }
 
@@ -728,7 +751,11 @@ impl Simulation {
             if par.ccsph { &self.kgc } else { &[] },
             if par.antuono { &self.grad } else { &[] },
         );
-        let vgrad: &[[f64; 3]] = if par.recon { &self.vgrad } else { &[] };
+        let vgrad: [&[f64]; 3] = if par.recon {
+            [&self.vgrad[0], &self.vgrad[1], &self.vgrad[2]]
+        } else {
+            [&[]; 3]
+        };
         let ff = FluidFluid {
             f,
             c,
@@ -743,7 +770,6 @@ impl Simulation {
             vu: &self.vu,
             vw: &self.vw,
             ccsph: par.ccsph,
-            recon: par.recon,
         };
         let (sb, sf) = (&self.start_b, &self.start_f);
         let f32s = self.narrow.fields(f.x, f.z);
@@ -752,8 +778,8 @@ impl Simulation {
             let ka = kgc.get(a - nb).copied().unwrap_or([1.0, 0.0, 1.0]);
             let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
             let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
-            if let Some(&sa) = vgrad.get(a - nb) {
-                acc.sa = sa;
+            if par.recon {
+                acc.sa = vgrad.map(|v| v[a - nb]);
             }
             let (ranges, nr) = grid.ranges(f.x[a], f.z[a]);
             let cols = ranges.map(|(lo, hi)| {
@@ -994,31 +1020,43 @@ impl Simulation {
         let m = par.mass;
         let (x, z, u, w, irho) = (&self.p.x, &self.p.z, &self.p.u, &self.p.w, &self.inv_rho);
         let sf = &self.start_f;
+        let f32s = self.narrow.fields(x, z);
         let gradient = |a: usize| -> [f64; 3] {
             let (xa, za, ua, wa) = (x[a], z[a], u[a], w[a]);
-            // With ∇_a W = F r_ab and r_ba = −r_ab: M = −Σ F V r_ab ⊗ r_ab (symmetric),
-            // g_ij = Σ (v_b − v_a)_i F V r_ab,j.
-            let (mut mxx, mut mxz, mut mzz) = (0.0, 0.0, 0.0);
-            let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
             let (ranges, nr) = grid.ranges(xa, za);
-            for &(lo, hi) in &ranges[..nr] {
-                for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
-                    let (dx, dz) = (xa - x[j], za - z[j]);
-                    let r2 = dx * dx + dz * dz;
-                    if r2 >= k.support2 || r2 == 0.0 {
-                        continue;
+            let sums = if par.single {
+                let r = ranges.map(|(lo, hi)| nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
+                single::velocity_sums_best(&f32s, k, m, (xa, za), (ua, wa), &r[..nr])
+            } else {
+                // With ∇_a W = F r_ab and r_ba = −r_ab: M = −Σ F V r_ab ⊗ r_ab (symmetric),
+                // g_ij = Σ (v_b − v_a)_i F V r_ab,j.
+                let mut s = [0.0; 7];
+                for &(lo, hi) in &ranges[..nr] {
+                    for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
+                        let (dx, dz) = (xa - x[j], za - z[j]);
+                        let r2 = dx * dx + dz * dz;
+                        if r2 >= k.support2 || r2 == 0.0 {
+                            continue;
+                        }
+                        let fv = k.f(r2.sqrt()) * m * irho[j];
+                        let (du, dw) = ((u[j] - ua) * fv, (w[j] - wa) * fv);
+                        let t = [
+                            -(fv * dx * dx),
+                            -(fv * dx * dz),
+                            -(fv * dz * dz),
+                            du * dx,
+                            du * dz,
+                            dw * dx,
+                            dw * dz,
+                        ];
+                        for i in 0..7 {
+                            s[i] += t[i];
+                        }
                     }
-                    let fv = k.f(r2.sqrt()) * m * irho[j];
-                    mxx -= fv * dx * dx;
-                    mxz -= fv * dx * dz;
-                    mzz -= fv * dz * dz;
-                    let (du, dw) = ((u[j] - ua) * fv, (w[j] - wa) * fv);
-                    gxx += du * dx;
-                    gxz += du * dz;
-                    gzx += dw * dx;
-                    gzz += dw * dz;
                 }
-            }
+                s
+            };
+            let [mxx, mxz, mzz, gxx, gxz, gzx, gzz] = sums;
             let det = mxx * mzz - mxz * mxz;
             if det <= 1e-6 * (mxx + mzz) * (mxx + mzz) {
                 return [0.0; 3];
@@ -1031,10 +1069,27 @@ impl Simulation {
             let g_zz = gzx * ixz + gzz * izz;
             [g_xx, 0.5 * (g_xz + g_zx), g_zz]
         };
-        let mut vgrad = std::mem::take(&mut self.vgrad);
-        vgrad.resize(n - nb, [0.0; 3]);
-        par_fill(&mut vgrad, nb, gradient);
-        self.vgrad = vgrad;
+        let mut rows = Vec::new();
+        rows.resize(n - nb, [0.0; 3]);
+        par_fill(&mut rows, nb, gradient);
+        for (c, col) in self.vgrad.iter_mut().enumerate() {
+            col.clear();
+            col.extend(rows.iter().map(|r| r[c]));
+        }
+        if par.single {
+            self.narrow_gradients();
+        }
+    }
+
+    /// The `f32` copies of the velocity gradients the single-precision pair terms read
+    /// (indexed as the particles: zero on the boundary).
+    fn narrow_gradients(&mut self) {
+        let nb = self.p.nb;
+        for (col, src) in self.narrow.s.iter_mut().zip(&self.vgrad) {
+            col.clear();
+            col.resize(nb, 0.0);
+            col.extend(src.iter().map(|&v| v as f32));
+        }
     }
 
     /// The time step from the current forces (Monaghan & Kos 1999, as DualSPHysics).
@@ -1076,7 +1131,7 @@ impl Simulation {
     pub fn prepare(&mut self) -> f64 {
         self.timed(Stage::Sort, |s| s.sort(false));
         self.cells_current = true;
-        self.forces();
+        self.forces(true);
         self.dt_pending = self.timed(Stage::TimeStep, |s| s.time_step());
         self.dt_pending
     }
@@ -1138,7 +1193,7 @@ impl Simulation {
         });
         // Forces at n+½ (the cell list is rebuilt on the moved particles).
         self.timed(Stage::Sort, |s| s.sort(true));
-        self.forces();
+        self.forces(false);
         self.timed(Stage::Update, |s| {
             s.kick(dt);
             s.drift(dt);

@@ -360,6 +360,9 @@ pub struct Fields32<'a> {
     pub irho: &'a [f32],
     /// Pressure \[Pa\].
     pub pres: &'a [f32],
+    /// The symmetric parts of the velocity gradients (xx, xz, zz; zero on the boundary) with
+    /// the reconstructed viscosity, else empty.
+    pub s: [&'a [f32]; 3],
 }
 
 /// The lanes of `s` added in `f64`, lane 0 first, onto `start`.
@@ -419,7 +422,16 @@ pub fn fluid<L: Lanes8>(
                 } else {
                     None
                 };
-                let t = pair_terms(c, acc, dx, dz, r2, (dx, dz), b, vv, None, None);
+                let recon = c.recon.then(|| {
+                    let sa = acc.sa.map(L::splat);
+                    if wall {
+                        terms::viscosity::reconstructed_wall(sa, dx, dz)
+                    } else {
+                        let sb = f.s.map(|v| L::load(v, j0));
+                        terms::viscosity::reconstructed(sa, sb, dx, dz)
+                    }
+                });
+                let t = pair_terms(c, acc, dx, dz, r2, (dx, dz), b, vv, None, recon);
                 ax = ax + t.ax.masked(m);
                 az = az + t.az.masked(m);
                 drho = drho + t.drho.masked(m);
@@ -496,6 +508,54 @@ pub fn ghost<L: Lanes8>(
     let mut g = GhostSums::default();
     g.add_terms(&flat);
     g
+}
+
+/// The sums of a fluid particle's renormalised velocity gradient at `pos` moving at `vel`
+/// over its fluid neighbours `ranges` (the receiver itself excluded), in `f32` lanes: `M`
+/// (xx, xz, zz) and `g` (xx, xz, zx, zz) of [`crate::sph::integrator`]'s velocity gradients,
+/// each summed per lane and the lanes added in `f64`.
+#[inline(always)]
+pub fn velocity_sums<L: Lanes8>(
+    f: &Fields32,
+    k: &Wendland,
+    m: f64,
+    pos: (f64, f64),
+    vel: (f64, f64),
+    ranges: &[Range<usize>],
+) -> [f64; 7] {
+    let s2 = k.support2 as f32;
+    let mut s = [L::splat(0.0); 7];
+    let (lm, ua, wa) = (L::splat(m), L::splat(vel.0), L::splat(vel.1));
+    for range in ranges {
+        let mut j0 = range.start;
+        while j0 < range.end {
+            let n = (range.end - j0).min(8);
+            let (dx, dz) = L::diff(pos.0, pos.1, f.x, f.z, j0);
+            let r2 = dx * dx + dz * dz;
+            let mask = L::inside(r2, f32::MIN_POSITIVE, s2, n);
+            if !L::any(mask) {
+                j0 += n;
+                continue;
+            }
+            let fv = k.f(r2.sqrt()) * lm * L::load(f.irho, j0);
+            let du = (L::load(f.u, j0) - ua) * fv;
+            let dw = (L::load(f.w, j0) - wa) * fv;
+            let t = [
+                -(fv * dx * dx),
+                -(fv * dx * dz),
+                -(fv * dz * dz),
+                du * dx,
+                du * dz,
+                dw * dx,
+                dw * dz,
+            ];
+            for i in 0..7 {
+                s[i] = s[i] + t[i].masked(mask);
+            }
+            j0 += n;
+        }
+    }
+    s.map(|v| reduce(0.0, v))
 }
 
 /// The density rate of a dynamic boundary particle at `(xa, za)` moving at `(ua, wa)` with
@@ -580,6 +640,18 @@ best_lanes!(
 );
 
 best_lanes!(
+    /// [`velocity_sums`] with the best lanes the CPU has.
+    velocity_sums_best => velocity_sums(
+        f: &Fields32,
+        k: &Wendland,
+        m: f64,
+        pos: (f64, f64),
+        vel: (f64, f64),
+        ranges: &[Range<usize>]
+    ) -> [f64; 7]
+);
+
+best_lanes!(
     /// [`wall`] with the best lanes the CPU has.
     wall_best => wall(
         f: &Fields32,
@@ -619,6 +691,15 @@ mod tests {
         std::array::from_fn(|k| rows.iter().map(|v| v[k]).collect())
     }
 
+    /// Velocity-gradient columns (xx, xz, zz) for a patch: any values of both signs.
+    fn gradient_columns(c: &[Vec<f64>; 7]) -> [Vec<f64>; 3] {
+        [
+            c[2].iter().map(|u| 4.0 * u).collect(),
+            c[3].iter().map(|w| -3.0 * w).collect(),
+            c[2].iter().zip(&c[3]).map(|(u, w)| u - 2.0 * w).collect(),
+        ]
+    }
+
     fn narrow(v: &[f64]) -> Vec<f32> {
         v.iter().map(|&x| x as f32).collect()
     }
@@ -633,6 +714,7 @@ mod tests {
             rhoh_per_m: 1000.0 * 9.81 / 400.0,
             shift,
             surf,
+            recon: false,
         }
     }
 
@@ -686,19 +768,39 @@ mod tests {
                 rho: &rho,
                 irho: &irho,
                 pres: &pres,
+                s: [&[]; 3],
             };
             // The walls' viscous velocities: the fields' own, swapped (any values will do).
             let (vu, vw) = (&c[3], &c[2]);
             let (vu32, vw32) = (narrow(vu), narrow(vw));
-            for (shift, surf) in [(false, false), (true, true)] {
-                let cs = consts(k, shift, surf);
+            // Velocity-gradient columns for the reconstructed viscosity (any values).
+            let sg = gradient_columns(&c);
+            let sg32 = [narrow(&sg[0]), narrow(&sg[1]), narrow(&sg[2])];
+            let f32r = Fields32 {
+                s: [&sg32[0], &sg32[1], &sg32[2]],
+                ..f32s
+            };
+            for (shift, surf, recon) in [
+                (false, false, false),
+                (true, true, false),
+                (false, false, true),
+            ] {
+                let cs = Consts {
+                    recon,
+                    ..consts(k, shift, surf)
+                };
+                let (f32s, vgrad): (_, [&[f64]; 3]) = if recon {
+                    (f32r, [&sg[0], &sg[1], &sg[2]])
+                } else {
+                    (f32s, [&[]; 3])
+                };
                 let ff = FluidFluid {
                     f,
                     c: cs,
                     nb: 0,
                     kgc: &[],
                     grad: &[],
-                    vgrad: &[],
+                    vgrad,
                 };
                 let fw = FluidWall {
                     f,
@@ -706,11 +808,11 @@ mod tests {
                     vu,
                     vw,
                     ccsph: false,
-                    recon: false,
                 };
                 let (mut got, mut want) = (Vec::new(), Vec::new());
                 for a in [0usize, 5, 17, 100, 150] {
                     let mut acc = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                    acc.sa = [0.7, -0.2, 0.4];
                     let o32 = fluid::<P8>(&f32s, &cs, &acc, &vu32, &vw32, &COLS);
                     gather_columns(&fw, &ff, &mut acc, &COLS);
                     got.push(values(&o32));
@@ -730,6 +832,46 @@ mod tests {
                             w[s]
                         );
                     }
+                }
+            }
+            // The velocity-gradient sums over the fluid ranges (f64 as the integrator's loop).
+            for a in [5usize, 150] {
+                let (xa, za, ua, wa) = (c[0][a], c[1][a], c[2][a], c[3][a]);
+                let mut want = [0.0f64; 7];
+                for r in COLS.map(|(_, rf)| rf) {
+                    for j in r {
+                        let (dx, dz) = (xa - c[0][j], za - c[1][j]);
+                        let r2 = dx * dx + dz * dz;
+                        if r2 >= k.support2 || r2 == 0.0 {
+                            continue;
+                        }
+                        let fv = k.f(r2.sqrt()) * 0.4 * c[6][j];
+                        let (du, dw) = ((c[2][j] - ua) * fv, (c[3][j] - wa) * fv);
+                        let t = [
+                            -(fv * dx * dx),
+                            -(fv * dx * dz),
+                            -(fv * dz * dz),
+                            du * dx,
+                            du * dz,
+                            dw * dx,
+                            dw * dz,
+                        ];
+                        for i in 0..7 {
+                            want[i] += t[i];
+                        }
+                    }
+                }
+                let got =
+                    velocity_sums::<P8>(&f32s, &k, 0.4, (xa, za), (ua, wa), &COLS.map(|(_, r)| r));
+                let scale = want.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                assert!(scale > 0.0);
+                for i in 0..7 {
+                    assert!(
+                        (got[i] - want[i]).abs() <= 2e-5 * scale,
+                        "velocity sum {i}: {} vs {}",
+                        got[i],
+                        want[i]
+                    );
                 }
             }
             // Ghost sums and the DBC wall's density rate over the fluid ranges.
@@ -817,6 +959,7 @@ mod tests {
                     rho: &rho,
                     irho: &irho,
                     pres: &pres,
+                    s: [&[]; 3],
                 };
                 let f = Fields {
                     x: &c[0],
@@ -827,16 +970,36 @@ mod tests {
                     pres: &c[5],
                     irho: &c[6],
                 };
-                for (shift, surf) in [(false, false), (true, true), (true, false)] {
-                    let cs = consts(k, shift, surf);
+                let sg = gradient_columns(&c);
+                let sg32 = [narrow(&sg[0]), narrow(&sg[1]), narrow(&sg[2])];
+                let f32r = Fields32 {
+                    s: [&sg32[0], &sg32[1], &sg32[2]],
+                    ..f32s
+                };
+                for (shift, surf, recon) in [
+                    (false, false, false),
+                    (true, true, false),
+                    (true, false, false),
+                    (true, true, true),
+                ] {
+                    let cs = Consts {
+                        recon,
+                        ..consts(k, shift, surf)
+                    };
+                    let f32s = if recon { f32r } else { f32s };
                     for a in [0usize, 5, 17, 150] {
-                        let acc = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                        let mut acc = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
+                        acc.sa = [0.7, -0.2, 0.4];
                         let p = fluid::<P8>(&f32s, &cs, &acc, &w, &u, &COLS);
                         let v = fluid_best(&f32s, &cs, &acc, &w, &u, &COLS);
-                        assert_eq!(bits(&p), bits(&v), "seed {seed} a {a}");
+                        assert_eq!(bits(&p), bits(&v), "seed {seed} a {a} recon {recon}");
                     }
                 }
                 let ranges = COLS.map(|(_, rf)| rf);
+                let (pos, vel) = ((c[0][5], c[1][5]), (c[2][5], c[3][5]));
+                let p = velocity_sums::<P8>(&f32s, &k, 0.4, pos, vel, &ranges);
+                let v = velocity_sums_best(&f32s, &k, 0.4, pos, vel, &ranges);
+                assert_eq!(p.map(f64::to_bits), v.map(f64::to_bits));
                 let p = ghost::<P8>(&f32s, &k, 0.4, 0.001, -0.002, &ranges);
                 let v = ghost_best(&f32s, &k, 0.4, 0.001, -0.002, &ranges);
                 assert_eq!(format!("{p:?}"), format!("{v:?}"));

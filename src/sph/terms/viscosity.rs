@@ -38,27 +38,39 @@ pub fn pair<T: Real>(cv: T, dot: T, inv: T, rho_a: T, rho_b: T) -> T {
     cv * dot.neg_part() * inv / (rho_a + rho_b)
 }
 
-/// The smooth part `H_ab` of a pair's approach `v_ab·r_ab` under the reconstructed form (module
-/// doc): the harmonic mean `2 q_a q_b/(q_a + q_b)` of the approaches `q = r_ab·S r_ab` that the
-/// two particles' velocity-gradient symmetric parts `sa`, `sb` = (xx, xz, zz) predict for
-/// `r_ab = (dx, dz)`, and 0 where they disagree in sign (the van Leer limiter).
+/// The approach `q = r_ab·S r_ab` that a velocity-gradient symmetric part `S` = (xx, xz, zz)
+/// predicts for `r_ab = (dx, dz)`: `S_xx dx² + S_xz (2 dx dz) + S_zz dz²` (in this order in
+/// every path, so that the lanes give the bits of the scalar loop).
 #[inline(always)]
-pub fn reconstructed(sa: [f64; 3], sb: [f64; 3], dx: f64, dz: f64) -> f64 {
-    let (xx, xz, zz) = (dx * dx, 2.0 * dx * dz, dz * dz);
-    let qa = sa[0] * xx + sa[1] * xz + sa[2] * zz;
-    let qb = sb[0] * xx + sb[1] * xz + sb[2] * zz;
-    if qa * qb > 0.0 {
-        2.0 * qa * qb / (qa + qb)
-    } else {
-        0.0
-    }
+pub fn projected<T: Real>(s: [T; 3], dx: T, dz: T) -> T {
+    s[0] * (dx * dx) + s[1] * (T::splat(2.0) * dx * dz) + s[2] * (dz * dz)
+}
+
+/// The van Leer-limited mean of the two sides' predictions: `2 q_a q_b/(q_a + q_b)` where they
+/// agree in sign, else 0, written without a branch as
+/// `2 max(q_a q_b, 0) (q_a + q_b) / ((q_a + q_b)² + 10⁻³⁰)` (the `10⁻³⁰` m⁴/s² only keeps
+/// `0/0` out where both are 0 or they cancel; against `(q_a + q_b)²` of a flow it is nothing).
+#[inline(always)]
+pub fn harmonic<T: Real>(qa: T, qb: T) -> T {
+    let p = qa * qb;
+    let pos = p - p.neg_part();
+    let sum = qa + qb;
+    T::splat(2.0) * pos * sum / (sum * sum + T::splat(1e-30))
+}
+
+/// The smooth part `H_ab` of a pair's approach `v_ab·r_ab` under the reconstructed form (module
+/// doc): [`harmonic`] of the approaches [`projected`] from the two particles' velocity-gradient
+/// symmetric parts `sa`, `sb` = (xx, xz, zz) for `r_ab = (dx, dz)`.
+#[inline(always)]
+pub fn reconstructed<T: Real>(sa: [T; 3], sb: [T; 3], dx: T, dz: T) -> T {
+    harmonic(projected(sa, dx, dz), projected(sb, dx, dz))
 }
 
 /// The smooth part of a fluid–wall pair's approach under the reconstructed form: the fluid
-/// particle's prediction `q_a = r_ab·S_a r_ab` (module doc).
+/// particle's prediction `q_a = r_ab·S_a r_ab` ([`projected`]; module doc).
 #[inline(always)]
-pub fn reconstructed_wall(sa: [f64; 3], dx: f64, dz: f64) -> f64 {
-    sa[0] * dx * dx + 2.0 * sa[1] * dx * dz + sa[2] * dz * dz
+pub fn reconstructed_wall<T: Real>(sa: [T; 3], dx: T, dz: T) -> T {
+    projected(sa, dx, dz)
 }
 
 /// The kinematic viscosity the term acts as in 2D, `ν = α h c0 / (2(d + 2)) = α h c0 / 8`
@@ -87,8 +99,8 @@ mod tests {
             let (va, vb) = (v(xa), v(xb));
             let (dx, dz) = (xa[0] - xb[0], xa[1] - xb[1]);
             let dot = (va[0] - vb[0]) * dx + (va[1] - vb[1]) * dz;
-            let h = reconstructed(s, s, dx, dz);
-            assert!((h - dot).abs() <= 1e-15 * dot.abs().max(1e-30), "{h} {dot}");
+            let h: f64 = reconstructed(s, s, dx, dz);
+            assert!((h - dot).abs() <= 1e-14 * dot.abs(), "{h} {dot}");
         }
     }
 
@@ -98,7 +110,8 @@ mod tests {
     fn limiter_is_symmetric_and_bounded() {
         let (sa, sb) = ([1.0, 0.2, -0.3], [0.4, -0.1, 0.5]);
         for (dx, dz) in [(0.01, 0.0), (0.0, 0.01), (0.007, -0.007), (0.003, 0.009)] {
-            let (h1, h2) = (reconstructed(sa, sb, dx, dz), reconstructed(sb, sa, dx, dz));
+            let (h1, h2): (f64, f64) =
+                (reconstructed(sa, sb, dx, dz), reconstructed(sb, sa, dx, dz));
             assert_eq!(h1, h2);
             let q = |s: [f64; 3]| s[0] * dx * dx + 2.0 * s[1] * dx * dz + s[2] * dz * dz;
             let (qa, qb) = (q(sa), q(sb));
@@ -110,6 +123,9 @@ mod tests {
             }
         }
         // dz-only pair: qa = -0.3e-4, qb = 0.5e-4 disagree.
-        assert_eq!(reconstructed(sa, sb, 0.0, 0.01), 0.0);
+        assert_eq!(reconstructed(sa, sb, 0.0f64, 0.01), 0.0);
+        // Both predictions zero (a fluid at rest), or cancelling: 0, not NaN.
+        assert_eq!(harmonic(0.0f64, 0.0), 0.0);
+        assert_eq!(harmonic(1e-3f64, -1e-3), 0.0);
     }
 }
