@@ -465,6 +465,19 @@ fn stage_timers_change_no_result_and_fit_in_the_wall_time() {
     );
 }
 
+/// The particles after 300 steps of `c` on `threads` threads; the fluid mass must not change.
+fn steps_300(c: &meadow::case::Case, threads: usize) -> meadow::sph::particles::Particles {
+    pool(threads).install(|| {
+        let mut sim = meadow::run::simulation_for(c).unwrap();
+        let m0 = sim.fluid_mass();
+        for _ in 0..300 {
+            sim.step().unwrap();
+        }
+        assert_eq!(sim.fluid_mass(), m0);
+        sim.p
+    })
+}
+
 /// With particle shifting on (`numerics.shifting = 2`) 1 and 2 threads still give bitwise the
 /// same state after 300 steps, the particles moved (the shift is not a no-op: the state differs
 /// from the unshifted run's) and the mass is unchanged (shifting moves particles, nothing else).
@@ -473,17 +486,7 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
     let mut case = small_wave_case(1.0);
     let plain = case.clone();
     case.numerics.shifting = 2.0;
-    let run = |c: &meadow::case::Case, n: usize| {
-        pool(n).install(|| {
-            let mut sim = meadow::run::simulation_for(c).unwrap();
-            let m0 = sim.fluid_mass();
-            for _ in 0..300 {
-                sim.step().unwrap();
-            }
-            assert_eq!(sim.fluid_mass(), m0);
-            sim.p
-        })
-    };
+    let run = steps_300;
     let (a, b) = (run(&case, 1), run(&case, 2));
     assert_eq!(a, b);
     let c = run(&plain, 2);
@@ -491,24 +494,14 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
 }
 
 /// With the reconstructed viscosity (`numerics.viscosity_form = "reconstructed"`, its velocity
-/// gradients an extra gather per force evaluation), in `f32` and in `f64`: 1 and 2 threads give
+/// gradients an extra gather per step), in `f32` and in `f64`: 1 and 2 threads give
 /// bitwise the same state after 300 steps, the mass is unchanged, the option is in use (the state
 /// differs from the plain form's), and the two precisions integrate the same flow (positions
 /// within 10⁻⁴ dp after those steps, as for the plain form).
 #[test]
 fn reconstructed_viscosity_is_bitwise_reproducible() {
     use meadow::case::flume::{PairPrecision, ViscosityForm};
-    let run = |c: &meadow::case::Case, n: usize| {
-        pool(n).install(|| {
-            let mut sim = meadow::run::simulation_for(c).unwrap();
-            let m0 = sim.fluid_mass();
-            for _ in 0..300 {
-                sim.step().unwrap();
-            }
-            assert_eq!(sim.fluid_mass(), m0);
-            sim.p
-        })
-    };
+    let run = steps_300;
     let mut states = Vec::new();
     for precision in [PairPrecision::F32, PairPrecision::F64] {
         let mut plain = small_wave_case(1.0);
@@ -555,17 +548,7 @@ fn f32_pair_terms_are_bitwise_reproducible_and_follow_the_f64_flow() {
         }
         let mut case = f64_case.clone();
         case.numerics.pair_precision = meadow::case::flume::PairPrecision::F32;
-        let run = |c: &meadow::case::Case, n: usize| {
-            pool(n).install(|| {
-                let mut sim = meadow::run::simulation_for(c).unwrap();
-                let m0 = sim.fluid_mass();
-                for _ in 0..300 {
-                    sim.step().unwrap();
-                }
-                assert_eq!(sim.fluid_mass(), m0);
-                sim.p
-            })
-        };
+        let run = steps_300;
         let (a, b) = (run(&case, 1), run(&case, 2));
         assert_eq!(a, b, "{boundary}: 1 vs 2 threads");
         let d = run(&f64_case, 2);

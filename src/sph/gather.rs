@@ -325,6 +325,37 @@ impl Fields<'_> {
     }
 }
 
+/// The sums of a fluid particle's renormalised velocity gradient at `pos` moving at `vel` over
+/// its fluid neighbours `ranges` (the receiver itself excluded), in `f64`, one neighbour at a
+/// time: [`terms::viscosity::gradient_terms`] summed ([`super::single::velocity_sums`] is the
+/// same in `f32` lanes).
+pub fn velocity_sums(
+    f: &Fields,
+    k: &Wendland,
+    m: f64,
+    (xa, za): (f64, f64),
+    (ua, wa): (f64, f64),
+    ranges: &[Range<usize>],
+) -> [f64; 7] {
+    let mut s = [0.0; 7];
+    for r in ranges {
+        for j in r.clone() {
+            let (dx, dz) = (xa - f.x[j], za - f.z[j]);
+            let r2 = dx * dx + dz * dz;
+            if r2 >= k.support2 || r2 == 0.0 {
+                continue;
+            }
+            let fv = k.f(r2.sqrt()) * m * f.irho[j];
+            let (du, dw) = ((f.u[j] - ua) * fv, (f.w[j] - wa) * fv);
+            let t = terms::viscosity::gradient_terms(fv, dx, dz, du, dw);
+            for i in 0..7 {
+                s[i] += t[i];
+            }
+        }
+    }
+    s
+}
+
 /// The constants the pair terms share.
 #[derive(Clone, Copy)]
 pub struct Consts {

@@ -42,8 +42,8 @@
 use super::boundary::cloned_density;
 use super::eos::Tait;
 use super::gather::{
-    gather_columns, Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall, Ghost, GhostAcc,
-    Pair, WallAcc, WallFluid,
+    gather_columns, velocity_sums, Consts, Fields, FluidAcc, FluidFluid, FluidOut, FluidWall,
+    Ghost, GhostAcc, Pair, WallAcc, WallFluid,
 };
 use super::kernel::Wendland;
 use super::neighbours::{permute_range, sort_by_cell, Grid};
@@ -1018,56 +1018,18 @@ impl Simulation {
         let grid = self.grid;
         let k = &par.kernel;
         let m = par.mass;
-        let (x, z, u, w, irho) = (&self.p.x, &self.p.z, &self.p.u, &self.p.w, &self.inv_rho);
+        let f = self.fields();
         let sf = &self.start_f;
-        let f32s = self.narrow.fields(x, z);
+        let f32s = self.narrow.fields(f.x, f.z);
         let gradient = |a: usize| -> [f64; 3] {
-            let (xa, za, ua, wa) = (x[a], z[a], u[a], w[a]);
-            let (ranges, nr) = grid.ranges(xa, za);
-            let sums = if par.single {
-                let r = ranges.map(|(lo, hi)| nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
-                single::velocity_sums_best(&f32s, k, m, (xa, za), (ua, wa), &r[..nr])
+            let (pos, vel) = ((f.x[a], f.z[a]), (f.u[a], f.w[a]));
+            let (ranges, nr) = grid.ranges(pos.0, pos.1);
+            let r = ranges.map(|(lo, hi)| nb + sf[lo] as usize..nb + sf[hi + 1] as usize);
+            terms::viscosity::symmetric_gradient(if par.single {
+                single::velocity_sums_best(&f32s, k, m, pos, vel, &r[..nr])
             } else {
-                // With ∇_a W = F r_ab and r_ba = −r_ab: M = −Σ F V r_ab ⊗ r_ab (symmetric),
-                // g_ij = Σ (v_b − v_a)_i F V r_ab,j.
-                let mut s = [0.0; 7];
-                for &(lo, hi) in &ranges[..nr] {
-                    for j in nb + sf[lo] as usize..nb + sf[hi + 1] as usize {
-                        let (dx, dz) = (xa - x[j], za - z[j]);
-                        let r2 = dx * dx + dz * dz;
-                        if r2 >= k.support2 || r2 == 0.0 {
-                            continue;
-                        }
-                        let fv = k.f(r2.sqrt()) * m * irho[j];
-                        let (du, dw) = ((u[j] - ua) * fv, (w[j] - wa) * fv);
-                        let t = [
-                            -(fv * dx * dx),
-                            -(fv * dx * dz),
-                            -(fv * dz * dz),
-                            du * dx,
-                            du * dz,
-                            dw * dx,
-                            dw * dz,
-                        ];
-                        for i in 0..7 {
-                            s[i] += t[i];
-                        }
-                    }
-                }
-                s
-            };
-            let [mxx, mxz, mzz, gxx, gxz, gzx, gzz] = sums;
-            let det = mxx * mzz - mxz * mxz;
-            if det <= 1e-6 * (mxx + mzz) * (mxx + mzz) {
-                return [0.0; 3];
-            }
-            // G = g M⁻¹, M⁻¹ = [[mzz, −mxz], [−mxz, mxx]] / det.
-            let (ixx, ixz, izz) = (mzz / det, -mxz / det, mxx / det);
-            let g_xx = gxx * ixx + gxz * ixz;
-            let g_xz = gxx * ixz + gxz * izz;
-            let g_zx = gzx * ixx + gzz * ixz;
-            let g_zz = gzx * ixz + gzz * izz;
-            [g_xx, 0.5 * (g_xz + g_zx), g_zz]
+                velocity_sums(&f, k, m, pos, vel, &r[..nr])
+            })
         };
         let mut rows = Vec::new();
         rows.resize(n - nb, [0.0; 3]);

@@ -398,6 +398,8 @@ pub fn fluid<L: Lanes8>(
     let z = L::splat(0.0);
     let (mut ax, mut az, mut drho, mut ddif) = (z, z, z, z);
     let (mut gx, mut gz, mut dv, mut visc) = (z, z, z, z);
+    // The receiver's velocity-gradient symmetric part (reconstructed viscosity), in lanes.
+    let sa = acc.sa.map(L::splat);
     for (rb, rf) in cols {
         for (range, wall, lo) in [(rb, true, 1e-18f32), (rf, false, f32::MIN_POSITIVE)] {
             let mut j0 = range.start;
@@ -423,7 +425,6 @@ pub fn fluid<L: Lanes8>(
                     None
                 };
                 let recon = c.recon.then(|| {
-                    let sa = acc.sa.map(L::splat);
                     if wall {
                         terms::viscosity::reconstructed_wall(sa, dx, dz)
                     } else {
@@ -512,8 +513,8 @@ pub fn ghost<L: Lanes8>(
 
 /// The sums of a fluid particle's renormalised velocity gradient at `pos` moving at `vel`
 /// over its fluid neighbours `ranges` (the receiver itself excluded), in `f32` lanes: `M`
-/// (xx, xz, zz) and `g` (xx, xz, zx, zz) of [`crate::sph::integrator`]'s velocity gradients,
-/// each summed per lane and the lanes added in `f64`.
+/// (xx, xz, zz) and `g` (xx, xz, zx, zz) of [`terms::viscosity::gradient_terms`], each summed
+/// per lane and the lanes added in `f64` (as [`super::gather::velocity_sums`] in `f64`).
 #[inline(always)]
 pub fn velocity_sums<L: Lanes8>(
     f: &Fields32,
@@ -540,15 +541,7 @@ pub fn velocity_sums<L: Lanes8>(
             let fv = k.f(r2.sqrt()) * lm * L::load(f.irho, j0);
             let du = (L::load(f.u, j0) - ua) * fv;
             let dw = (L::load(f.w, j0) - wa) * fv;
-            let t = [
-                -(fv * dx * dx),
-                -(fv * dx * dz),
-                -(fv * dz * dz),
-                du * dx,
-                du * dz,
-                dw * dx,
-                dw * dz,
-            ];
+            let t = terms::viscosity::gradient_terms(fv, dx, dz, du, dw);
             for i in 0..7 {
                 s[i] = s[i] + t[i].masked(mask);
             }
@@ -834,35 +827,13 @@ mod tests {
                     }
                 }
             }
-            // The velocity-gradient sums over the fluid ranges (f64 as the integrator's loop).
+            // The velocity-gradient sums over the fluid ranges against the f64 loop.
             for a in [5usize, 150] {
                 let (xa, za, ua, wa) = (c[0][a], c[1][a], c[2][a], c[3][a]);
-                let mut want = [0.0f64; 7];
-                for r in COLS.map(|(_, rf)| rf) {
-                    for j in r {
-                        let (dx, dz) = (xa - c[0][j], za - c[1][j]);
-                        let r2 = dx * dx + dz * dz;
-                        if r2 >= k.support2 || r2 == 0.0 {
-                            continue;
-                        }
-                        let fv = k.f(r2.sqrt()) * 0.4 * c[6][j];
-                        let (du, dw) = ((c[2][j] - ua) * fv, (c[3][j] - wa) * fv);
-                        let t = [
-                            -(fv * dx * dx),
-                            -(fv * dx * dz),
-                            -(fv * dz * dz),
-                            du * dx,
-                            du * dz,
-                            dw * dx,
-                            dw * dz,
-                        ];
-                        for i in 0..7 {
-                            want[i] += t[i];
-                        }
-                    }
-                }
-                let got =
-                    velocity_sums::<P8>(&f32s, &k, 0.4, (xa, za), (ua, wa), &COLS.map(|(_, r)| r));
+                let ranges = COLS.map(|(_, r)| r);
+                let want =
+                    crate::sph::gather::velocity_sums(&f, &k, 0.4, (xa, za), (ua, wa), &ranges);
+                let got = velocity_sums::<P8>(&f32s, &k, 0.4, (xa, za), (ua, wa), &ranges);
                 let scale = want.iter().map(|v| v.abs()).fold(0.0, f64::max);
                 assert!(scale > 0.0);
                 for i in 0..7 {

@@ -15,7 +15,7 @@
 //! dissipative terms see only what a slope-limited linear reconstruction of the velocity to the
 //! pair's midpoint leaves of the jump. meadow applies that idea to the projected approach:
 //! with `S` the symmetric part of a particle's renormalised velocity gradient (fluid neighbours;
-//! `G = g M⁻¹`, `g = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab`, `M = Σ_b V_b r_ba ⊗ ∇_a W_ab`, exact for a
+//! the gradient renormalisation of Randles & Libersky 1996, CMAME 139, 375–408: `G = g M⁻¹`, `g = Σ_b V_b (v_b − v_a) ⊗ ∇_a W_ab`, `M = Σ_b V_b r_ba ⊗ ∇_a W_ab`, exact for a
 //! linear field, as Antuono's density gradients of [`super::diffusion`]), each side predicts the
 //! pair's approach `q_a = r_ab·S_a r_ab`, `q_b = r_ab·S_b r_ab` (for a linear field both equal
 //! `v_ab·r_ab`), and the van Leer (1974) limiter of the two slopes, `φ = 4 q_a q_b/(q_a + q_b)²`
@@ -71,6 +71,40 @@ pub fn reconstructed<T: Real>(sa: [T; 3], sb: [T; 3], dx: T, dz: T) -> T {
 #[inline(always)]
 pub fn reconstructed_wall<T: Real>(sa: [T; 3], dx: T, dz: T) -> T {
     projected(sa, dx, dz)
+}
+
+/// A neighbour's terms of the renormalised velocity gradient's sums (module doc): with
+/// `fv = F_ab V_b` (`∇_a W_ab = F r_ab`), `r_ab = (dx, dz)` and `(du, dw) = (v_b − v_a) fv`, the
+/// terms of `M = −Σ F V r_ab ⊗ r_ab` (xx, xz, zz) and of `g_ij = Σ (v_b − v_a)_i F V r_ab,j` (xx,
+/// xz, zx, zz); written once for the scalar loop and the lanes.
+#[inline(always)]
+pub fn gradient_terms<T: Real>(fv: T, dx: T, dz: T, du: T, dw: T) -> [T; 7] {
+    [
+        -(fv * dx * dx),
+        -(fv * dx * dz),
+        -(fv * dz * dz),
+        du * dx,
+        du * dz,
+        dw * dx,
+        dw * dz,
+    ]
+}
+
+/// The symmetric part (xx, xz, zz) of `G = g M⁻¹` from the sums of [`gradient_terms`]
+/// (`M⁻¹ = [[M_zz, −M_xz], [−M_xz, M_xx]] / det M`); zero where `M` is singular
+/// (`det M ≤ 10⁻⁶ (tr M)²`: an isolated particle), which leaves the plain term there.
+pub fn symmetric_gradient(sums: [f64; 7]) -> [f64; 3] {
+    let [mxx, mxz, mzz, gxx, gxz, gzx, gzz] = sums;
+    let det = mxx * mzz - mxz * mxz;
+    if det <= 1e-6 * (mxx + mzz) * (mxx + mzz) {
+        return [0.0; 3];
+    }
+    let (ixx, ixz, izz) = (mzz / det, -mxz / det, mxx / det);
+    let g_xx = gxx * ixx + gxz * ixz;
+    let g_xz = gxx * ixz + gxz * izz;
+    let g_zx = gzx * ixx + gzz * ixz;
+    let g_zz = gzx * ixz + gzz * izz;
+    [g_xx, 0.5 * (g_xz + g_zx), g_zz]
 }
 
 /// The kinematic viscosity the term acts as in 2D, `ν = α h c0 / (2(d + 2)) = α h c0 / 8`
