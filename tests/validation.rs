@@ -321,6 +321,7 @@ source = "closed form"
                 x: if *g == "a" { 2.0 } else { 6.0 },
                 value: c.reference.unwrap(),
                 allowed: c.allowed,
+                mean_over: false,
             })
             .collect()
     };
@@ -350,6 +351,73 @@ source = "closed form"
             "{allowed:?}"
         );
     }
+}
+
+/// The crosses of the heights figure are the references of every height check, also of a check
+/// on the mean over several gauges (Anderson & Smith's incident height over e0 and e05): that one
+/// is drawn at the gauges' mean position, where the drawn curve (straight between adjacent
+/// gauges) passes through the mean the check judged.
+#[test]
+fn heights_figure_draws_the_reference_of_a_mean_over_gauges() {
+    use meadow::validate::figures::{self, Measure};
+    let tmp = tempfile::tempdir().unwrap();
+    let checks = r#"
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "harmonic1", run = "r", mean_over = ["a", "b"] }
+reference = { value = 0.099 }
+tolerance = { quick = { rel = 0.05 } }
+source = "closed form"
+[[checks]]
+quantity = { kind = "harmonic1", run = "r", at = "c" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 0.05 } }
+source = "closed form"
+"#;
+    // H1 0.100 m at a (x = 2 m), 0.098 m at b (2.5 m), 0.096 m at c (6 m)
+    let eta = |x: f64, t: f64| {
+        let a1 = if x > 5.0 {
+            0.048
+        } else if x > 2.2 {
+            0.049
+        } else {
+            0.05
+        };
+        a1 * (PI * t).cos()
+    };
+    let (r, cfg, _) = judged_heights(tmp.path(), "mean", checks, &eta, &[], &|_| Vec::new());
+    let run =
+        validate::record::RunResult::load_dir(&tmp.path().join("reports").join("mean").join("r"))
+            .unwrap();
+    let runs = std::collections::BTreeMap::from([("r".to_string(), run)]);
+    let planned = std::collections::BTreeSet::from(["r".to_string()]);
+    let ctx = validate::evaluate::Ctx {
+        runs: &runs,
+        planned: &planned,
+        analysis: &cfg.tier(Tier::Quick).analysis,
+    };
+    let plan = validate::plan::Plan::new(&cfg, Tier::Quick, None).unwrap();
+    let (instances, _) = plan.instances(&cfg);
+    let rows = vec![(None, Default::default())];
+    let refs = figures::reference_heights(&ctx, &cfg, Tier::Quick, &instances, &rows);
+    assert_eq!(refs.len(), 2, "{refs:?}");
+    let mean = refs
+        .iter()
+        .find(|h| h.mean_over)
+        .expect("the mean check's cross");
+    assert_eq!((mean.x, mean.value), (2.25, 0.099));
+    let one = refs.iter().find(|h| !h.mean_over).unwrap();
+    assert_eq!((one.x, one.value), (6.0, 0.1));
+    // the curve at the cross is the mean the check judged
+    let groups = [(String::new(), vec!["r".to_string()])];
+    let h = figures::heights_panels(&ctx, Measure::H1, &groups, &Default::default(), &refs);
+    let c = &h.panels[0].runs[0].curve;
+    let midpoint = 0.5 * (c.y[0] + c.y[1]);
+    assert_eq!((c.x[0], c.x[1]), (2.0, 2.5));
+    assert!((midpoint - r.checks[0].value.unwrap()).abs() < 1e-12);
+    assert!((r.checks[0].value.unwrap() - 0.099).abs() < 1e-6);
+    assert_eq!(h.panels[0].runs[0].references.len(), 2);
 }
 
 /// A case whose checks read the second harmonic (`harmonic2`, `harmonic2_spread`) draws a₂ along

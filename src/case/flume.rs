@@ -311,8 +311,9 @@ pub enum Diffusion {
     Antuono,
 }
 
-/// The form of the artificial viscosity ([`crate::sph::terms::viscosity`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+/// The form of the artificial viscosity ([`crate::sph::terms::viscosity`]); also the value of
+/// `meadow bench --viscosity-form` and `meadow dambreak --viscosity-form`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum ViscosityForm {
     /// Monaghan (1992) on the whole approach velocity of a pair (DualSPHysics' form).

@@ -46,18 +46,8 @@ pub struct Args {
     pub precision: Precision,
     /// The artificial viscosity's form (`[numerics] viscosity_form`): `monaghan` (the case
     /// files' default) or `reconstructed` (`crate::sph::terms::viscosity`).
-    #[arg(long, value_enum, default_value_t = Form::Monaghan)]
-    pub viscosity_form: Form,
-}
-
-/// `--viscosity-form`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Form {
-    /// Monaghan's form on the whole approach of a pair.
-    Monaghan,
-    /// On what a limited linear reconstruction of the velocity leaves of it.
-    Reconstructed,
+    #[arg(long, value_enum, default_value_t = ViscosityForm::Monaghan)]
+    pub viscosity_form: ViscosityForm,
 }
 
 /// `--precision`.
@@ -129,7 +119,7 @@ pub struct BenchResult {
     /// The pair terms' number type.
     pub precision: Precision,
     /// The artificial viscosity's form.
-    pub viscosity_form: Form,
+    pub viscosity_form: ViscosityForm,
     /// Wall seconds per stage (with `--stages`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stages: Option<StageTimes>,
@@ -147,7 +137,7 @@ pub fn measure(
     max_steps: Option<u64>,
     stages: bool,
     precision: Precision,
-    form: Form,
+    form: ViscosityForm,
 ) -> anyhow::Result<BenchResult> {
     if !(dp.is_finite() && (0.002..=0.05).contains(&dp)) {
         anyhow::bail!("option --dp = {dp}: must lie in [0.002, 0.05] m");
@@ -164,10 +154,7 @@ pub fn measure(
         Precision::F64 => PairPrecision::F64,
         Precision::F32 => PairPrecision::F32,
     };
-    case.numerics.viscosity_form = match form {
-        Form::Monaghan => ViscosityForm::Monaghan,
-        Form::Reconstructed => ViscosityForm::Reconstructed,
-    };
+    case.numerics.viscosity_form = form;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;

@@ -25,7 +25,7 @@
 //! resolved numerics, `resolved_numerics`, with its pair precision) and
 //! `dam_break.png`.
 use crate::analysis::front::{front_speed, interpolate, leads, worst_lead};
-use crate::case::flume::Numerics;
+use crate::case::flume::{Numerics, ViscosityForm};
 use crate::plot::dam_break as fig;
 use crate::sph::dam_break::{self, DamBreak, FrontRecord, Series};
 use plotters::style::RGBColor;
@@ -67,6 +67,11 @@ pub struct Args {
     /// folder (its `front.csv` and `summary.json`) instead of running the solver.
     #[arg(long)]
     pub replay: Option<PathBuf>,
+    /// The artificial viscosity's form (`[numerics] viscosity_form`) of the default-numerics
+    /// runs (checks a–c); the runs with DualSPHysics' numerics keep Monaghan's form, as that
+    /// example computes. Recorded in `summary.json`'s `resolved_numerics`.
+    #[arg(long, value_enum, default_value_t = ViscosityForm::default())]
+    pub viscosity_form: ViscosityForm,
 }
 
 /// Z* range of the front-speed fit.
@@ -178,9 +183,14 @@ fn plan(args: &Args) -> Vec<Spec> {
     v
 }
 
-fn numerics_of(name: &str) -> (Numerics, usize) {
+/// The numerics of a run of the plan: the case defaults with `form`'s viscosity, or
+/// DualSPHysics' example numerics; and the number of boundary layers.
+fn numerics_of(name: &str, form: ViscosityForm) -> (Numerics, usize) {
     if name == "default" {
-        let n = Numerics::default();
+        let n = Numerics {
+            viscosity_form: form,
+            ..Numerics::default()
+        };
         let layers = n.default_boundary_layers();
         (n, layers)
     } else {
@@ -189,8 +199,8 @@ fn numerics_of(name: &str) -> (Numerics, usize) {
 }
 
 /// Run one spec on a pool of `threads`, reporting progress on stderr.
-fn execute(spec: &Spec, threads: usize, dt_star: f64) -> anyhow::Result<Done> {
-    let (num, layers) = numerics_of(spec.numerics);
+fn execute(spec: &Spec, threads: usize, dt_star: f64, form: ViscosityForm) -> anyhow::Result<Done> {
+    let (num, layers) = numerics_of(spec.numerics, form);
     let dp = spec.geometry.a / spec.per_a;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -506,7 +516,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         None => {
             let mut done = Vec::new();
             for spec in plan(&args) {
-                done.push(execute(&spec, args.threads, args.dt_star)?);
+                done.push(execute(
+                    &spec,
+                    args.threads,
+                    args.dt_star,
+                    args.viscosity_form,
+                )?);
             }
             done
         }
@@ -640,13 +655,20 @@ fn draw(path: &Path, done: &[Done]) -> anyhow::Result<()> {
         .map_err(anyhow::Error::msg)?;
     let curve = |d: &Done| {
         let (label, colour, dashed, _) = style(d.name);
+        // A run with the reconstructed viscosity says so (the labels name the defaults).
+        let label =
+            if d.resolved.get("viscosity_form").and_then(|v| v.as_str()) == Some("reconstructed") {
+                label.replace("numerics", "numerics with the reconstructed viscosity")
+            } else {
+                label.to_string()
+            };
         let z = if d.name == "dsph_dsph_a100" {
             &d.rec.tip
         } else {
             &d.rec.edge
         };
         fig::Curve {
-            label: label.to_string(),
+            label,
             t: d.rec.t_star.clone(),
             z: z.clone(),
             colour,

@@ -205,6 +205,7 @@ fn draw_figures(
             x: *x,
             value: target,
             allowed: (None, None),
+            mean_over: false,
         })
         .collect();
     figures::heights_along_flume(

@@ -215,12 +215,15 @@ pub struct HeightReference {
     pub run: String,
     /// The measure the check reads.
     pub measure: Measure,
-    /// Gauge position \[m\].
+    /// Gauge position \[m\]; of a check on the mean over several gauges, their mean position
+    /// (where the drawn curve, straight between adjacent gauges, takes the mean of two).
     pub x: f64,
     /// The reference \[m\].
     pub value: f64,
     /// What the tolerance allows.
     pub allowed: (Option<f64>, Option<f64>),
+    /// Whether the check reads the mean over several gauges (`mean_over`).
+    pub mean_over: bool,
 }
 
 /// The data of a heights figure: its panels, the flume length and the analysis windows of its
@@ -362,6 +365,12 @@ pub fn heights_along_flume(
     } else if refs {
         title += "; crosses: the target";
     }
+    if references
+        .iter()
+        .any(|h| h.mean_over && h.measure == measure)
+    {
+        title += " (a check on a mean over gauges: at their mean position)";
+    }
     plot::heights_along_flume(
         path,
         &plot::HeightsFigure {
@@ -431,9 +440,10 @@ fn heights_figures(
     Ok(())
 }
 
-/// `(run, gauge x, reference)` of every height check at one gauge whose reference evaluates,
-/// with the interval its tolerance allows.
-fn reference_heights(
+/// `(run, gauge x, reference)` of every height check at one gauge or on the mean over several
+/// (drawn at their mean position) whose reference evaluates, with the interval its tolerance
+/// allows: the crosses of the heights figures.
+pub fn reference_heights(
     ctx: &Ctx,
     cfg: &CaseConfig,
     tier: Tier,
@@ -446,22 +456,10 @@ fn reference_heights(
         let (Some(measure), Some(rf)) = (Measure::of(&c.quantity), &c.reference) else {
             continue;
         };
-        let (Quantity::Hrms {
-            run,
-            at: Gauges::One(g),
-        }
-        | Quantity::Hm0 {
-            run,
-            at: Gauges::One(g),
-        }
-        | Quantity::H13 {
-            run,
-            at: Gauges::One(g),
-        }
-        | Quantity::Harmonic1 {
-            run,
-            at: Gauges::One(g),
-        }) = &c.quantity
+        let (Quantity::Hrms { run, at }
+        | Quantity::Hm0 { run, at }
+        | Quantity::H13 { run, at }
+        | Quantity::Harmonic1 { run, at }) = &c.quantity
         else {
             continue;
         };
@@ -474,13 +472,18 @@ fn reference_heights(
         let Some(tol) = c.tolerance.get(tier) else {
             continue;
         };
-        if let Ok(x) = r.gauge_x(g) {
+        let xs: Result<Vec<f64>, _> = at.names().iter().map(|g| r.gauge_x(g)).collect();
+        if let Ok(xs) = xs {
+            if xs.is_empty() {
+                continue;
+            }
             out.push(HeightReference {
                 run: rn,
                 measure,
-                x,
+                x: xs.iter().sum::<f64>() / xs.len() as f64,
                 value: v,
                 allowed: super::check::allowed(Some(v), tol),
+                mean_over: matches!(at, Gauges::Mean(_)),
             });
         }
     }
