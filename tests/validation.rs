@@ -353,6 +353,124 @@ source = "closed form"
     }
 }
 
+/// `hm0_realised` takes the window's sampling of the realisation out of an irregular run's Hm0:
+/// a record that is the paddle's first-order target at every gauge (Anderson & Smith row 8's
+/// sea: a 35 s window of a 178 s realisation, whose plain Hm0 at 8 m is 14 % under Hs) gives Hs
+/// exactly, and a
+/// record of 0.9 times it 0.9 Hs; on a regular run it is an error that names the kind.
+#[test]
+fn hm0_realised_is_hs_for_the_target_itself() {
+    let tmp = tempfile::tempdir().unwrap();
+    let case = r#"
+[flume]
+length = 20.0
+depth = 0.4572
+[wavemaker]
+kind = "irregular"
+spectrum = "jonswap"
+hs = 0.05
+tp = 2.2258644
+gamma = 3.3
+components = 200
+seed = 3
+[run]
+duration = 60.0
+[[gauges]]
+name = "a"
+x = 2.0
+[[gauges]]
+name = "c"
+x = 8.0
+"#;
+    let checks = r#"
+[analysis]
+t_start = 25.0
+[[runs]]
+name = "full"
+[[runs]]
+name = "part"
+[[checks]]
+quantity = { kind = "hm0_realised", run = "full", at = "a" }
+reference = { value = 0.05 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "the paddle's target Hs"
+[[checks]]
+quantity = { kind = "hm0_realised", run = "full", at = "c" }
+reference = { value = 0.05 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "the paddle's target Hs"
+[[checks]]
+quantity = { kind = "hm0_realised", run = "part", mean_over = ["a", "c"] }
+reference = { value = 0.045 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "0.9 Hs"
+[[checks]]
+quantity = { kind = "hm0", run = "full", at = "c" }
+reference = { value = 0.05 }
+tolerance = { quick = { rel = 1e-9 } }
+source = "Hs (the window's own realisation: not Hs)"
+"#;
+    let dir = tmp.path().join("realised");
+    write_case(&dir, case, checks);
+    let runner =
+        |toml: &str, name: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            let c = parsed(toml);
+            let comps = c.wavemaker.components(c.flume.depth);
+            let scale = if name.ends_with("part") { 0.9 } else { 1.0 };
+            let lines: Vec<_> = [2.0, 8.0]
+                .iter()
+                .map(|&x| {
+                    meadow::wavemaker::synth::Signal::new(
+                        &meadow::wavemaker::first_order::elevation_lines(&comps, x),
+                    )
+                })
+                .collect();
+            write_gauges(toml, out, &|_, x, t| {
+                scale * lines[usize::from(x > 5.0)].value(t)
+            });
+            std::fs::write(
+                out.join("summary.json"),
+                serde_json::to_string(&summary_of(toml)).unwrap(),
+            )
+            .unwrap();
+            Ok(())
+        };
+    let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
+    for c in &r.checks[..3] {
+        assert!(c.pass, "{c:?}");
+    }
+    // the plain Hm0 of the same window is the window's realisation, several % off Hs
+    let plain = r.checks[3].value.unwrap();
+    assert!(plain / 0.05 - 1.0 < -0.1, "{plain}");
+    // on a regular run the quantity is refused at evaluation
+    let dir = tmp.path().join("regular");
+    write_case(
+        &dir,
+        CASE,
+        r#"
+[[runs]]
+name = "r"
+[[checks]]
+quantity = { kind = "hm0_realised", run = "r", at = "a" }
+reference = { value = 0.1 }
+tolerance = { quick = { rel = 0.05 } }
+source = "none"
+"#,
+    );
+    let reg =
+        |toml: &str, _: &str, _: &Path, out: &Path, _: &RunContext| -> Result<(), RunFailure> {
+            write_gauges(toml, out, &|_, _, t| 0.05 * (PI * t).cos());
+            Ok(())
+        };
+    let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &reg)).unwrap();
+    assert!(!r.checks[0].pass);
+    let msg = format!("{:?}", r.checks[0]);
+    assert!(
+        msg.contains("hm0_realised") && msg.contains("regular"),
+        "{msg}"
+    );
+}
+
 /// The crosses of the heights figure are the references of every height check, also of a check
 /// on the mean over several gauges (Anderson & Smith's incident height over e0 and e05): that one
 /// is drawn at the gauges' mean position, where the drawn curve (straight between adjacent

@@ -271,13 +271,40 @@ pub fn heights_along_flume(path: &Path, f: &HeightsFigure) -> Result<(), DynErr>
     } else {
         (560, 340)
     };
-    let root =
-        BitMapBackend::new(path, (pw * cols as u32, ph * nrows as u32 + 40)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (top, body) = root.split_vertically(40);
+    let width = pw * cols as u32;
     let style = TextStyle::from((crate::plot::FONT_FAMILY, 18).into_font()).color(&BLACK);
-    let w = top.estimate_text_size(f.title, &style)?.0 as i32;
-    top.draw_text(f.title, &style, (((pw * cols as u32) as i32 - w) / 2, 12))?;
+    // A title wider than the figure goes on two lines, split at the "; " nearest its middle.
+    let fits = |t: &str| -> Result<bool, DynErr> {
+        Ok(
+            plotters::style::FontDesc::from((crate::plot::FONT_FAMILY, 18))
+                .box_size(t)?
+                .0
+                + 20
+                <= width,
+        )
+    };
+    let lines: Vec<&str> = if fits(f.title)? {
+        vec![f.title]
+    } else {
+        let mid = f.title.len() / 2;
+        match f
+            .title
+            .match_indices("; ")
+            .map(|(i, _)| i)
+            .min_by_key(|&i| i.abs_diff(mid))
+        {
+            Some(i) => vec![&f.title[..i + 1], &f.title[i + 2..]],
+            None => vec![f.title],
+        }
+    };
+    let top_h = 16 + 24 * lines.len() as u32;
+    let root = BitMapBackend::new(path, (width, ph * nrows as u32 + top_h)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (top, body) = root.split_vertically(top_h);
+    for (k, line) in lines.iter().enumerate() {
+        let w = top.estimate_text_size(line, &style)?.0 as i32;
+        top.draw_text(line, &style, ((width as i32 - w) / 2, 12 + 24 * k as i32))?;
+    }
     for (panel, area) in f.panels.iter().zip(body.split_evenly((nrows, cols)).iter()) {
         let mut b = ChartBuilder::on(area);
         b.margin(10).x_label_area_size(35).y_label_area_size(60);

@@ -893,6 +893,9 @@ impl Scope<'_> {
             F::Hm0(o) => self
                 .one("hm0", o)
                 .map(|(run, at)| Quantity::Hm0 { run, at })?,
+            F::Hm0Realised(o) => self
+                .one("hm0_realised", o)
+                .map(|(run, at)| Quantity::Hm0Realised { run, at })?,
             F::Tp(o) => self
                 .one("tp", o)
                 .map(|(run, at)| Quantity::Tp { run, at })?,

@@ -133,6 +133,38 @@ impl Ctx<'_> {
         stats(&self.spectrum(r, gauge)?, Some(lo), Some(hi)).map(|s| s.hm0)
     }
 
+    /// [`Quantity::Hm0Realised`] at `gauge`: its Hm0 times `Hs / Hm0_target`, the target's the
+    /// same Welch estimate (window, segments, band) of the paddle's first-order target elevation
+    /// η₁ at the gauge's x over the record's own sample times (irregular runs only).
+    pub fn hm0_realised(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
+        let Waves::Irregular(_) = &r.case.wavemaker.waves else {
+            return Err(format!(
+                "hm0_realised at `{gauge}`: the run's waves are regular (irregular only)"
+            ));
+        };
+        let hs = r
+            .case
+            .wavemaker
+            .hs()
+            .ok_or_else(|| "hm0_realised: the wavemaker has no hs".to_string())?;
+        let (t0, t1) = self.window(r);
+        let (_, fs) = r.record.window(gauge, t0, t1)?;
+        let times = r.record.times(t0, t1);
+        let c = r.case.wavemaker.components(r.case.flume.depth);
+        let eta1 = crate::wavemaker::synth::Signal::new(
+            &crate::wavemaker::first_order::elevation_lines(&c, r.gauge_x(gauge)?),
+        );
+        let target: Vec<f64> = times.iter().map(|&t| eta1.value(t)).collect();
+        let (lo, hi) = self.band(r);
+        let ht = stats(&self.spectrum_of(r, &target, fs)?, Some(lo), Some(hi))?.hm0;
+        if !ht.is_finite() || ht <= 0.0 {
+            return Err(format!(
+                "hm0_realised at `{gauge}`: the target's Hm0 over the window is {ht}"
+            ));
+        }
+        Ok(self.hm0(r, gauge)? * hs / ht)
+    }
+
     /// Spectral Hrms = √(8 m0) = Hm0/√2 of `gauge` over the analysis window and band
     /// ([`Height::SpectralHrms`]).
     pub fn spectral_hrms(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
@@ -244,6 +276,10 @@ impl Ctx<'_> {
                     let s = stats(&self.spectrum(r, g)?, Some(lo), Some(hi))?;
                     Ok(if tp { s.tp } else { s.hm0 })
                 })
+            }
+            Quantity::Hm0Realised { run, at } => {
+                let r = self.run(run, row)?;
+                mean_over(at, |g| self.hm0_realised(r, g))
             }
             Quantity::Hrms { run, at } => {
                 let r = self.run(run, row)?;

@@ -139,6 +139,8 @@ pub enum Measure {
     H1,
     /// Spectral Hm0 over the analysis band.
     Hm0,
+    /// [`Quantity::Hm0Realised`]: Hm0 over the band × Hs / the target's over the window.
+    Hm0Realised,
     /// Zero-down-crossing Hrms.
     Hrms,
     /// Spectral Hrms = √(8 m0) over the analysis band.
@@ -156,6 +158,7 @@ impl Measure {
         Some(match q {
             Quantity::Harmonic1 { .. } => Measure::H1,
             Quantity::Hm0 { .. } => Measure::Hm0,
+            Quantity::Hm0Realised { .. } => Measure::Hm0Realised,
             Quantity::Hrms { .. } => Measure::Hrms,
             Quantity::H13 { .. } => Measure::H13,
             Quantity::Harmonic2 { .. } | Quantity::Harmonic2Spread { .. } => Measure::A2,
@@ -175,6 +178,7 @@ impl Measure {
         match self {
             Measure::H1 => Ok(2.0 * ctx.harmonic(r, gauge, 1)?),
             Measure::Hm0 => ctx.hm0(r, gauge),
+            Measure::Hm0Realised => ctx.hm0_realised(r, gauge),
             Measure::Hrms => ctx.hrms(r, gauge),
             Measure::SpectralHrms => ctx.spectral_hrms(r, gauge),
             Measure::H13 => ctx.h13(r, gauge),
@@ -187,6 +191,7 @@ impl Measure {
         match self {
             Measure::H1 => "first-harmonic height H1 = 2a1 [m]",
             Measure::Hm0 => "Hm0 over the band [m]",
+            Measure::Hm0Realised => "Hm0 over the band x Hs / the target's over the window [m]",
             Measure::Hrms => "zero-down-crossing Hrms [m]",
             Measure::SpectralHrms => "spectral Hrms = sqrt(8 m0) over the band [m]",
             Measure::H13 => "zero-down-crossing H1/3 [m]",
@@ -199,6 +204,7 @@ impl Measure {
         match self {
             Measure::H1 => "h1",
             Measure::Hm0 => "hm0",
+            Measure::Hm0Realised => "hm0_realised",
             Measure::Hrms => "hrms",
             Measure::SpectralHrms => "spectral_hrms",
             Measure::H13 => "h13",
@@ -458,6 +464,7 @@ pub fn reference_heights(
         };
         let (Quantity::Hrms { run, at }
         | Quantity::Hm0 { run, at }
+        | Quantity::Hm0Realised { run, at }
         | Quantity::H13 { run, at }
         | Quantity::Harmonic1 { run, at }) = &c.quantity
         else {

@@ -29,6 +29,13 @@ impl Gauges {
 pub enum Quantity {
     /// Spectral Hm0 = 4√m0 over the analysis band \[m\].
     Hm0 { run: String, at: Gauges },
+    /// Hm0 of an irregular run as the whole realisation of its sea would give it: the window's
+    /// Hm0 times `Hs / Hm0_target`, where `Hm0_target` is the same estimate (window, Welch
+    /// segments, band) of the paddle's first-order target elevation at the gauge
+    /// ([`crate::wavemaker::Target`]) \[m\]. A window of a few tens of peak periods holds a
+    /// random part of the realisation (its target Hm0 can be 15 % off Hs); this takes that
+    /// sampling out of a comparison with a laboratory's long-record height.
+    Hm0Realised { run: String, at: Gauges },
     /// Peak period 1/f of the discrete Welch peak in the band \[s\].
     Tp { run: String, at: Gauges },
     /// Zero-down-crossing Hrms \[m\].
@@ -185,6 +192,7 @@ impl Quantity {
     fn collect_runs(&self, v: &mut Vec<String>) {
         match self {
             Quantity::Hm0 { run, .. }
+            | Quantity::Hm0Realised { run, .. }
             | Quantity::Tp { run, .. }
             | Quantity::Hrms { run, .. }
             | Quantity::H13 { run, .. }
@@ -223,6 +231,7 @@ impl Quantity {
     pub fn axis(&self) -> &'static str {
         match self {
             Quantity::Hm0 { .. } => "Hm0 [m]",
+            Quantity::Hm0Realised { .. } => "Hm0 x Hs / Hm0 of the target over the window [m]",
             Quantity::Tp { .. } => "Tp [s]",
             Quantity::Hrms { .. } => "Hrms [m]",
             Quantity::H13 { .. } => "H1/3 [m]",
@@ -245,6 +254,7 @@ impl Quantity {
         let at = |g: &Gauges| g.names().join("+");
         match self {
             Quantity::Hm0 { run, at: g } => format!("Hm0 {run}@{}", at(g)),
+            Quantity::Hm0Realised { run, at: g } => format!("Hm0 realised {run}@{}", at(g)),
             Quantity::Tp { run, at: g } => format!("Tp {run}@{}", at(g)),
             Quantity::Hrms { run, at: g } => format!("Hrms {run}@{}", at(g)),
             Quantity::H13 { run, at: g } => format!("H1/3 {run}@{}", at(g)),

@@ -358,6 +358,10 @@ pub enum BoundWave {
 pub enum QuantityFile {
     /// Spectral Hm0 = 4√m0 over the analysis band \[m\].
     Hm0(OneGaugeFile),
+    /// Spectral Hm0 of an irregular run scaled by the realisation factor of the analysis
+    /// window: `Hm0 · Hs / Hm0_target`, with `Hm0_target` the same estimate (window, segments,
+    /// band) of the paddle's linear target elevation at the gauge \[m\].
+    Hm0Realised(OneGaugeFile),
     /// Peak period 1/f_peak of the Welch spectrum \[s\].
     Tp(OneGaugeFile),
     /// Zero-down-crossing Hrms \[m\].
