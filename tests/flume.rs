@@ -494,8 +494,7 @@ fn shifting_is_bitwise_reproducible_and_moves_particles() {
 }
 
 /// With the reconstructed viscosity (`numerics.viscosity_form = "reconstructed"`, its velocity
-/// gradients summed in a force pass with `f32` pair terms, a gather of their own with `f64`), in
-/// `f32` and in `f64`: 1 and 2 threads give
+/// gradients an extra gather per step), in `f32` and in `f64`: 1 and 2 threads give
 /// bitwise the same state after 300 steps, the mass is unchanged, the option is in use (the state
 /// differs from the plain form's), and the two precisions integrate the same flow (positions
 /// within 10⁻⁴ dp after those steps, as for the plain form).
@@ -608,23 +607,15 @@ fn f64_resume_equals_uninterrupted_run() {
     assert_eq!(full, again);
 }
 
-/// With the reconstructed viscosity (velocity gradients made at each step's second force
-/// evaluation and read, sorted, by both evaluations of the next step: state the checkpoint must
-/// carry) a run resumed from its checkpoint at 0.36 s (1 thread after 2) ends with byte for byte
-/// the gauges of the uninterrupted run, with `f32` pair terms (the gradients summed in the force
-/// pass) and `f64` (in a pass of their own).
+/// With the reconstructed viscosity (velocity gradients made at each step's first force
+/// evaluation and reused, sorted, at its second) a run resumed from its checkpoint at 0.36 s
+/// (1 thread after 2) ends with byte for byte the gauges of the uninterrupted run.
 #[test]
 fn reconstructed_resume_equals_uninterrupted_run() {
-    for precision in [
-        meadow::case::flume::PairPrecision::F32,
-        meadow::case::flume::PairPrecision::F64,
-    ] {
-        let mut case = small_wave_case(0.6);
-        case.numerics.viscosity_form = meadow::case::flume::ViscosityForm::Reconstructed;
-        case.numerics.pair_precision = precision;
-        let (_, full, again) = run_and_resume(&case);
-        assert_eq!(full, again, "{precision:?}");
-    }
+    let mut case = small_wave_case(0.6);
+    case.numerics.viscosity_form = meadow::case::flume::ViscosityForm::Reconstructed;
+    let (_, full, again) = run_and_resume(&case);
+    assert_eq!(full, again);
 }
 
 /// A run resumed from its checkpoint (taken at 0.36 s of 0.6 s) ends with a `gauges.csv` that is

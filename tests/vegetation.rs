@@ -70,7 +70,6 @@ fn uniform_current_decelerates_as_the_drag_law() {
             step: 0,
             dt: 0.0,
         },
-        None,
     );
     // One patch over the whole flume, canopy 10 m tall over a bed put at z = −5 m.
     let patch: PatchFile = toml::from_str(&format!(
@@ -154,7 +153,6 @@ fn added_mass_slows_the_whole_acceleration() {
             step: 0,
             dt: 0.0,
         },
-        None,
     );
     let (n, b, cm) = (1000.0, 0.02, 1.0);
     let patch: PatchFile = toml::from_str(&format!(

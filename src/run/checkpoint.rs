@@ -2,8 +2,7 @@
 //! particle array, the integrator's clock, the driver's position ([`DriverState`]: the gauge
 //! record's next output time and pending sample, the byte length of `gauges.csv`, the snapshot
 //! counters, the next checkpoint, the density extremes) and, with active absorption, the
-//! piston's correction and the controller's state, and with the reconstructed viscosity the
-//! velocity gradients the next step reads. The integrator holds no random state; its other
+//! piston's correction and the controller's state. The integrator holds no random state; its
 //! pre-step arrays and forces are recomputed from the particles at the next step, so a resumed
 //! run continues bit for bit.
 //!
@@ -61,38 +60,6 @@ pub struct Checkpoint {
     pub driver: DriverState,
     /// With `[wavemaker.absorption]`: the piston's correction and the controller's state.
     pub absorber: Option<(PistonCorrection, AbsorberState)>,
-    /// With the reconstructed viscosity: the velocity gradients the next step reads
-    /// ([`crate::sph::integrator::Simulation::velocity_gradient_state`]). Absent from the
-    /// checkpoints of earlier builds ([`Checkpoint::read`] reads those as `None`).
-    pub velocity_gradients: Option<[Vec<f64>; 3]>,
-}
-
-/// The checkpoint of builds before [`Checkpoint::velocity_gradients`] was kept.
-#[derive(Deserialize)]
-struct Before {
-    particles: Particles,
-    clock: Clock,
-    driver: DriverState,
-    absorber: Option<(PistonCorrection, AbsorberState)>,
-}
-
-impl Checkpoint {
-    /// Read a checkpoint file: this build's layout, else that of the builds before the
-    /// velocity gradients were kept (their runs have none to keep unless they used the
-    /// reconstructed viscosity, whose gradients are then computed afresh at the resumed step).
-    pub fn read(path: &std::path::Path) -> Result<Self, crate::io::checkpoint::CheckpointError> {
-        crate::io::checkpoint::read::<Checkpoint>(path).or_else(|e| {
-            crate::io::checkpoint::read::<Before>(path)
-                .map(|b| Checkpoint {
-                    particles: b.particles,
-                    clock: b.clock,
-                    driver: b.driver,
-                    absorber: b.absorber,
-                    velocity_gradients: None,
-                })
-                .map_err(|_| e)
-        })
-    }
 }
 
 /// The file, next to the checkpoint, that records what a run was started with ([`MadeWith`]).
@@ -213,7 +180,6 @@ mod tests {
                     lag: [1e-3, 2e-3],
                 },
             )),
-            velocity_gradients: None,
         };
         let earlier = Earlier {
             particles,
@@ -233,19 +199,8 @@ mod tests {
             bincode::serialize(&now).unwrap(),
             bincode::serialize(&earlier).unwrap(),
         );
-        // This build appends the velocity gradients (None: one zero byte).
-        assert_eq!(a[..a.len() - 1], b[..]);
-        assert_eq!(a[a.len() - 1], 0);
-        // An earlier build's file reads back, without gradients; this build's round-trips.
-        let tmp = tempfile::tempdir().unwrap();
-        let path = tmp.path().join(FILE);
-        std::fs::write(&path, &b).unwrap();
-        assert_eq!(Checkpoint::read(&path).unwrap(), now);
-        let with = Checkpoint {
-            velocity_gradients: Some([vec![1e-3, -2e-3], vec![0.5, 0.25], vec![-1.0, 2.0]]),
-            ..now
-        };
-        crate::io::checkpoint::write(&path, &with).unwrap();
-        assert_eq!(Checkpoint::read(&path).unwrap(), with);
+        assert_eq!(a, b);
+        let back: Checkpoint = bincode::deserialize(&b).unwrap();
+        assert_eq!(back, now);
     }
 }

@@ -431,8 +431,8 @@ impl<'a> Driver<'a> {
                 checkpoint::MADE_WITH_FILE
             )));
         }
-        let ck = Checkpoint::read(&dir.join(checkpoint::FILE))?;
-        sim.restore(ck.particles, ck.clock, ck.velocity_gradients);
+        let ck: Checkpoint = crate::io::checkpoint::read(&dir.join(checkpoint::FILE))?;
+        sim.restore(ck.particles, ck.clock);
         if let (Some(a), Some((correction, state))) = (&mut absorber, ck.absorber) {
             sim.piston_correction = Some(correction);
             a.state = state;
@@ -565,7 +565,6 @@ impl<'a> Driver<'a> {
                 .absorber
                 .as_ref()
                 .map(|a| (sim.piston_correction.unwrap_or_default(), a.state)),
-            velocity_gradients: sim.velocity_gradient_state(),
         };
         crate::io::checkpoint::write(&self.dir.join(checkpoint::FILE), &ck)?;
         add_since(&mut self.seconds.checkpoints, t0);

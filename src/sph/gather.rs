@@ -438,12 +438,6 @@ impl FluidAcc {
         (self.xa, self.za)
     }
 
-    /// The receiver's velocity.
-    #[inline(always)]
-    pub(super) fn velocity(&self) -> (f64, f64) {
-        (self.ua, self.wa)
-    }
-
     /// Receiver `a` of `f`, with its correction tensor `ka` and density gradient `ga`; the sums
     /// start from gravity.
     #[inline(always)]

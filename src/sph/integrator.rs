@@ -12,8 +12,7 @@
 //!    DualSPHysics computes it);
 //! 4. predictor: `r^{n+½} = r^n + dt/2 v^n`, `v^{n+½} = v^n + dt/2 a^n`,
 //!    `ρ^{n+½} = ρ^n + dt/2 Dρ^n`; the piston moves to `X(t + dt/2)`;
-//! 5. `forces(n+½)` (with the reconstructed viscosity also the velocity gradients the next
-//!    step's two evaluations read, [`crate::sph::terms::viscosity`]);
+//! 5. `forces(n+½)`;
 //! 6. corrector: `v^{n+1} = v^n + dt a^{n+½}`; then the velocity-only operators act on `v^{n+1}`:
 //!    the damping zone (Altomare et al. 2017) and the vegetation hook; then
 //!    `r^{n+1} = r^{n+½} + dt/2 v^{n+1}`; `ρ^{n+1} = ρ^n (2 − ε)/(2 + ε)`,
@@ -194,24 +193,6 @@ fn par_fill<T: Send>(out: &mut [T], first: usize, f: impl Fn(usize) -> T + Sync)
         .for_each(|(c, chunk)| {
             for (j, o) in chunk.iter_mut().enumerate() {
                 *o = f(first + c * CHUNK + j);
-            }
-        });
-}
-
-/// `(a[i], b[i]) = f(first + i)` for every `i`, in parallel chunks of [`CHUNK`] (as
-/// [`par_fill`]).
-fn par_fill2<T: Send, U: Send>(
-    a: &mut [T],
-    b: &mut [U],
-    first: usize,
-    f: impl Fn(usize) -> (T, U) + Sync,
-) {
-    a.par_chunks_mut(CHUNK)
-        .zip(b.par_chunks_mut(CHUNK))
-        .enumerate()
-        .for_each(|(c, (ca, cb))| {
-            for (j, (oa, ob)) in ca.iter_mut().zip(cb.iter_mut()).enumerate() {
-                (*oa, *ob) = f(first + c * CHUNK + j);
             }
         });
 }
@@ -432,11 +413,6 @@ pub struct Simulation {
     // Symmetric parts of the fluid's renormalised velocity gradients (reconstructed viscosity),
     // the columns xx, xz, zz.
     vgrad: [Vec<f64>; 3],
-    // Whether `vgrad` holds the gradients the coming step reads (those of the last step's
-    // corrector evaluation); false at the start and after a restore without them.
-    vgrad_ready: bool,
-    // Scratch rows of the velocity gradients.
-    grad_rows: Vec<[f64; 3]>,
     // Forces.
     fout: Vec<FluidOut>,
     bdrho: Vec<f64>,
@@ -514,8 +490,6 @@ impl Simulation {
             grad: Vec::new(),
             kgc: Vec::new(),
             vgrad: Default::default(),
-            vgrad_ready: false,
-            grad_rows: Vec::new(),
             fout: Vec::new(),
             bdrho: Vec::new(),
             start_b: Vec::new(),
@@ -533,36 +507,14 @@ impl Simulation {
         sim
     }
 
-    /// Replace the particle state and clock (resume from a checkpoint), with the velocity
-    /// gradients the next step reads ([`Simulation::velocity_gradient_state`]; `None`: computed
-    /// afresh from the restored state at the next step, which a run without the reconstructed
-    /// viscosity does not read anyway).
-    pub fn restore(&mut self, p: Particles, clock: Clock, vgrad: Option<[Vec<f64>; 3]>) {
+    /// Replace the particle state and clock (resume from a checkpoint).
+    pub fn restore(&mut self, p: Particles, clock: Clock) {
         self.p = p;
         self.clock = clock;
-        let fluid = self.p.len() - self.p.nb;
-        match vgrad {
-            Some(v) if self.par.recon && v.iter().all(|c| c.len() == fluid) => {
-                self.vgrad = v;
-                self.vgrad_ready = true;
-            }
-            _ => {
-                self.vgrad = Default::default();
-                self.vgrad_ready = false;
-            }
-        }
         // As the step that ended at `clock.t` left it (`Simulation::piston`).
         self.piston_ax = self.piston_acceleration(self.clock.t);
         self.sort(true);
         self.cells_current = true;
-    }
-
-    /// The velocity gradients the next step reads, in the particles' order (reconstructed
-    /// viscosity: the symmetric parts xx, xz, zz computed at the last step's corrector
-    /// evaluation), for a checkpoint; `None` without the reconstructed viscosity or before the
-    /// first step.
-    pub fn velocity_gradient_state(&self) -> Option<[Vec<f64>; 3]> {
-        (self.par.recon && self.vgrad_ready).then(|| self.vgrad.clone())
     }
 
     /// Number of particles.
@@ -665,7 +617,7 @@ impl Simulation {
                     columns.push(&mut self.rho0[lo..hi]);
                 }
                 // The fluid's velocity gradients (reconstructed viscosity) follow their
-                // particles: both evaluations of a step read those of the step before.
+                // particles: the corrector's force evaluation reuses the predictor's.
                 if group == 1 && self.vgrad[0].len() == hi - lo {
                     for col in self.vgrad.iter_mut() {
                         columns.push(&mut col[..]);
@@ -712,15 +664,12 @@ impl Simulation {
     }
 
     /// One force evaluation: fills `fout` (fluid) and `bdrho` (boundary, DBC), after the stages
-    /// they read (mDBC wall states, pressures, CCSPH tensors, Antuono's gradients). With the
-    /// reconstructed viscosity both evaluations of a step read the velocity gradients of the
-    /// step before, computed at its `corrector` evaluation (state n−½; in the same pass as the
-    /// forces with `f32` pair terms, in a pass of their own right after it with `f64`), and the
-    /// first step, or one after a restore without them, those of its own state n.
-    fn forces(&mut self, corrector: bool) {
+    /// they read (mDBC wall states, pressures, CCSPH tensors, Antuono's gradients; with the
+    /// reconstructed viscosity the velocity gradients when `gradients`, else those of the
+    /// step's first evaluation, sorted with their particles: half a step old at the corrector).
+    fn forces(&mut self, gradients: bool) {
         self.timed(Stage::Walls, Self::walls);
         self.timed(Stage::Pressures, Self::pressures);
-        let fresh = self.par.recon && !corrector && !self.vgrad_ready;
         self.timed(Stage::Tensors, |s| {
             if s.par.ccsph {
                 s.correction_tensors();
@@ -728,7 +677,7 @@ impl Simulation {
             if s.par.antuono {
                 s.density_gradients();
             }
-            if fresh && !s.par.single {
+            if s.par.recon && !s.par.single && gradients {
                 s.velocity_gradients();
             }
         });
@@ -738,7 +687,7 @@ impl Simulation {
             });
             if self.par.recon {
                 self.timed(Stage::Tensors, |s| {
-                    if fresh {
+                    if gradients {
                         s.velocity_gradients();
                     } else {
                         s.narrow_gradients();
@@ -749,21 +698,8 @@ impl Simulation {
         let (nb, n) = (self.p.nb, self.p.len());
         let mut fout = std::mem::take(&mut self.fout);
         fout.resize(n - nb, FluidOut::default());
-        let fused = self.par.recon && self.par.single && corrector;
-        self.timed(Stage::FluidForces, |s| {
-            if fused {
-                s.fluid_forces_and_gradients(&mut fout);
-            } else {
-                s.fluid_forces(&mut fout);
-            }
-        });
+        self.timed(Stage::FluidForces, |s| s.fluid_forces(&mut fout));
         self.fout = fout;
-        if self.par.recon && corrector {
-            if !self.par.single {
-                self.timed(Stage::Tensors, Self::velocity_gradients);
-            }
-            self.vgrad_ready = true;
-        }
         self.timed(Stage::WallRates, |s| {
             if s.par.boundary == BoundaryModel::Dbc {
                 let mut bdrho = std::mem::take(&mut s.bdrho);
@@ -809,24 +745,6 @@ impl Simulation {
     /// boundary group then fluid group per column, in index order; then the diffusion's
     /// free-surface band weight.
     fn fluid_forces(&self, out: &mut [FluidOut]) {
-        self.fluid_forces_with::<false>(out, &mut []);
-    }
-
-    /// [`Simulation::fluid_forces`] and, in the same pass (`f32` pair terms), the symmetric
-    /// parts of the fluid's velocity gradients at this state, into `vgrad` for the next step.
-    fn fluid_forces_and_gradients(&mut self, out: &mut [FluidOut]) {
-        let mut rows = std::mem::take(&mut self.grad_rows);
-        rows.resize(out.len(), [0.0; 3]);
-        self.fluid_forces_with::<true>(out, &mut rows);
-        self.set_gradients(&rows);
-        self.grad_rows = rows;
-    }
-
-    /// The fluid forces into `out`; with `GRAD` (`f32` pair terms and the reconstructed
-    /// viscosity only) also each receiver's [`terms::viscosity::symmetric_gradient`] from the
-    /// sums of the same pass ([`single::fluid_gradients`]) into `rows`. (A constant, so that
-    /// each form's per-receiver closure has one caller and inlines into its loop.)
-    fn fluid_forces_with<const GRAD: bool>(&self, out: &mut [FluidOut], rows: &mut [[f64; 3]]) {
         let (par, grid, nb) = (self.par, self.grid, self.p.nb);
         let (f, c) = (self.fields(), self.consts());
         let (kgc, grad): (&[[f64; 3]], &[(f64, f64)]) = (
@@ -856,7 +774,7 @@ impl Simulation {
         let (sb, sf) = (&self.start_b, &self.start_f);
         let f32s = self.narrow.fields(f.x, f.z);
         let (vu32, vw32) = (&self.narrow.vu[..], &self.narrow.vw[..]);
-        let force = |a: usize| -> (FluidOut, [f64; 3]) {
+        par_fill(out, nb, |a| {
             let ka = kgc.get(a - nb).copied().unwrap_or([1.0, 0.0, 1.0]);
             let ga = grad.get(a - nb).copied().unwrap_or((0.0, 0.0));
             let mut acc = FluidAcc::new(&f, &c, a, ka, ga);
@@ -870,16 +788,11 @@ impl Simulation {
                     nb + sf[lo] as usize..nb + sf[hi + 1] as usize,
                 )
             });
-            let (mut o, sa) = if GRAD {
-                let (o, sums) =
-                    single::fluid_gradients_best(&f32s, &c, &acc, vu32, vw32, &cols[..nr]);
-                (o, terms::viscosity::symmetric_gradient(sums))
-            } else if par.single {
-                let o = single::fluid_best(&f32s, &c, &acc, vu32, vw32, &cols[..nr]);
-                (o, [0.0; 3])
+            let mut o = if par.single {
+                single::fluid_best(&f32s, &c, &acc, vu32, vw32, &cols[..nr])
             } else {
                 gather_columns(&fw, &ff, &mut acc, &cols[..nr]);
-                (acc.o, [0.0; 3])
+                acc.o
             };
             if c.surf {
                 let dev = f.rho[a] - par.eos.rho0;
@@ -890,14 +803,8 @@ impl Simulation {
                     par.diffusion_guard,
                 ) * o.ddif;
             }
-            (o, sa)
-        };
-        if GRAD {
-            debug_assert!(par.single && par.recon);
-            par_fill2(out, rows, nb, force);
-        } else {
-            par_fill(out, nb, |a| force(a).0);
-        }
+            o
+        });
     }
 
     /// The density rate of every dynamic boundary particle (DBC) over its fluid neighbours.
@@ -1105,7 +1012,6 @@ impl Simulation {
     /// reconstructed viscosity ([`terms::viscosity::reconstructed`]); zero where `M` is singular
     /// (an isolated particle), which leaves the plain term there.
     fn velocity_gradients(&mut self) {
-        let mut rows = std::mem::take(&mut self.grad_rows);
         let nb = self.p.nb;
         let n = self.p.len();
         let par = self.par;
@@ -1125,20 +1031,15 @@ impl Simulation {
                 velocity_sums(&f, k, m, pos, vel, &r[..nr])
             })
         };
+        let mut rows = Vec::new();
         rows.resize(n - nb, [0.0; 3]);
         par_fill(&mut rows, nb, gradient);
-        self.set_gradients(&rows);
-        self.grad_rows = rows;
-        if par.single {
-            self.narrow_gradients();
-        }
-    }
-
-    /// `vgrad`'s columns from per-particle rows (xx, xz, zz).
-    fn set_gradients(&mut self, rows: &[[f64; 3]]) {
         for (c, col) in self.vgrad.iter_mut().enumerate() {
             col.clear();
             col.extend(rows.iter().map(|r| r[c]));
+        }
+        if par.single {
+            self.narrow_gradients();
         }
     }
 
@@ -1192,7 +1093,7 @@ impl Simulation {
     pub fn prepare(&mut self) -> f64 {
         self.timed(Stage::Sort, |s| s.sort(false));
         self.cells_current = true;
-        self.forces(false);
+        self.forces(true);
         self.dt_pending = self.timed(Stage::TimeStep, |s| s.time_step());
         self.dt_pending
     }
@@ -1254,7 +1155,7 @@ impl Simulation {
         });
         // Forces at n+½ (the cell list is rebuilt on the moved particles).
         self.timed(Stage::Sort, |s| s.sort(true));
-        self.forces(true);
+        self.forces(false);
         self.timed(Stage::Update, |s| {
             s.kick(dt);
             s.drift(dt);

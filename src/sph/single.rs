@@ -393,56 +393,6 @@ pub fn fluid<L: Lanes8>(
     vw: &[f32],
     cols: &[(Range<usize>, Range<usize>)],
 ) -> FluidOut {
-    fluid_sums::<L, false>(f, c, acc, vu, vw, cols).0
-}
-
-/// [`fluid`], and in the same pass over the neighbours the receiver's velocity-gradient sums
-/// of [`velocity_sums`] over its fluid neighbours (the same blocks, lanes and order: the same
-/// bits as that function's), for the reconstructed viscosity of the next step
-/// ([`super::integrator`]).
-#[inline(always)]
-pub fn fluid_gradients<L: Lanes8>(
-    f: &Fields32,
-    c: &Consts,
-    acc: &FluidAcc,
-    vu: &[f32],
-    vw: &[f32],
-    cols: &[(Range<usize>, Range<usize>)],
-) -> (FluidOut, [f64; 7]) {
-    fluid_sums::<L, true>(f, c, acc, vu, vw, cols)
-}
-
-/// [`gradient_terms`](terms::viscosity::gradient_terms) of the block of fluid neighbours at
-/// `j0` (receiver moving at `ua, wa`; `lm` the particle mass), as [`velocity_sums`] and
-/// [`fluid_gradients`] both sum them.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn gradient_block<L: Lanes8>(
-    f: &Fields32,
-    k: &Wendland,
-    lm: L,
-    (ua, wa): (L, L),
-    j0: usize,
-    dx: L,
-    dz: L,
-    r2: L,
-) -> [L; 7] {
-    let fv = k.f(r2.sqrt()) * lm * L::load(f.irho, j0);
-    let du = (L::load(f.u, j0) - ua) * fv;
-    let dw = (L::load(f.w, j0) - wa) * fv;
-    terms::viscosity::gradient_terms(fv, dx, dz, du, dw)
-}
-
-/// The loop of [`fluid`] and, with `GRAD`, [`fluid_gradients`].
-#[inline(always)]
-fn fluid_sums<L: Lanes8, const GRAD: bool>(
-    f: &Fields32,
-    c: &Consts,
-    acc: &FluidAcc,
-    vu: &[f32],
-    vw: &[f32],
-    cols: &[(Range<usize>, Range<usize>)],
-) -> (FluidOut, [f64; 7]) {
     let (xa, za) = acc.position();
     let s2 = c.k.support2 as f32;
     let z = L::splat(0.0);
@@ -450,12 +400,6 @@ fn fluid_sums<L: Lanes8, const GRAD: bool>(
     let (mut gx, mut gz, mut dv, mut visc) = (z, z, z, z);
     // The receiver's velocity-gradient symmetric part (reconstructed viscosity), in lanes.
     let sa = acc.sa.map(L::splat);
-    // The velocity-gradient sums (with GRAD).
-    let mut vs = [z; 7];
-    let (lm, va) = {
-        let (ua, wa) = acc.velocity();
-        (L::splat(c.m), (L::splat(ua), L::splat(wa)))
-    };
     for (rb, rf) in cols {
         for (range, wall, lo) in [(rb, true, 1e-18f32), (rf, false, f32::MIN_POSITIVE)] {
             let mut j0 = range.start;
@@ -488,12 +432,6 @@ fn fluid_sums<L: Lanes8, const GRAD: bool>(
                         terms::viscosity::reconstructed(sa, sb, dx, dz)
                     }
                 });
-                if GRAD && !wall {
-                    let g = gradient_block(f, &c.k, lm, va, j0, dx, dz, r2);
-                    for i in 0..7 {
-                        vs[i] = vs[i] + g[i].masked(m);
-                    }
-                }
                 let t = pair_terms(c, acc, dx, dz, r2, (dx, dz), b, vv, None, recon);
                 ax = ax + t.ax.masked(m);
                 az = az + t.az.masked(m);
@@ -517,19 +455,16 @@ fn fluid_sums<L: Lanes8, const GRAD: bool>(
             vmax = v;
         }
     }
-    (
-        FluidOut {
-            ax: reduce(0.0, ax),
-            az: reduce(-G, az),
-            drho: reduce(0.0, drho),
-            ddif: reduce(0.0, ddif),
-            gcx: reduce(0.0, gx),
-            gcz: reduce(0.0, gz),
-            divr: reduce(0.0, dv),
-            visc: vmax as f64,
-        },
-        vs.map(|v| reduce(0.0, v)),
-    )
+    FluidOut {
+        ax: reduce(0.0, ax),
+        az: reduce(-G, az),
+        drho: reduce(0.0, drho),
+        ddif: reduce(0.0, ddif),
+        gcx: reduce(0.0, gx),
+        gcz: reduce(0.0, gz),
+        divr: reduce(0.0, dv),
+        visc: vmax as f64,
+    }
 }
 
 /// The kernel sums of a ghost node at `(gx, gz)` over the fluid `ranges` (as
@@ -591,7 +526,7 @@ pub fn velocity_sums<L: Lanes8>(
 ) -> [f64; 7] {
     let s2 = k.support2 as f32;
     let mut s = [L::splat(0.0); 7];
-    let (lm, va) = (L::splat(m), (L::splat(vel.0), L::splat(vel.1)));
+    let (lm, ua, wa) = (L::splat(m), L::splat(vel.0), L::splat(vel.1));
     for range in ranges {
         let mut j0 = range.start;
         while j0 < range.end {
@@ -603,7 +538,10 @@ pub fn velocity_sums<L: Lanes8>(
                 j0 += n;
                 continue;
             }
-            let t = gradient_block(f, k, lm, va, j0, dx, dz, r2);
+            let fv = k.f(r2.sqrt()) * lm * L::load(f.irho, j0);
+            let du = (L::load(f.u, j0) - ua) * fv;
+            let dw = (L::load(f.w, j0) - wa) * fv;
+            let t = terms::viscosity::gradient_terms(fv, dx, dz, du, dw);
             for i in 0..7 {
                 s[i] = s[i] + t[i].masked(mask);
             }
@@ -680,18 +618,6 @@ best_lanes!(
         vw: &[f32],
         cols: &[(Range<usize>, Range<usize>)]
     ) -> FluidOut
-);
-
-best_lanes!(
-    /// [`fluid_gradients`] with the best lanes the CPU has.
-    fluid_gradients_best => fluid_gradients(
-        f: &Fields32,
-        c: &Consts,
-        acc: &FluidAcc,
-        vu: &[f32],
-        vw: &[f32],
-        cols: &[(Range<usize>, Range<usize>)]
-    ) -> (FluidOut, [f64; 7])
 );
 
 best_lanes!(
@@ -985,68 +911,6 @@ mod tests {
     /// the portable lanes ([`P8`]): a CPU without AVX2 runs a case to the same bits. Fails if a
     /// lane operation of either differs (e.g. a fused multiply–add, another `max` on NaN or a
     /// different rounding of `f64 → f32`).
-    /// The fused pass ([`fluid_gradients`]) gives the forces of [`fluid`] and the gradient
-    /// sums of [`velocity_sums`] over the fluid ranges, bit for bit, in either lanes.
-    #[test]
-    fn fused_gradient_sums_equal_the_separate_pass() {
-        let dp = 0.02;
-        let h = 1.5 * std::f64::consts::SQRT_2 * dp;
-        let k = Wendland::new(h);
-        for seed in 20..24u64 {
-            let c = patch(seed, 203, dp, h);
-            let n = |i: usize| narrow(&c[i]);
-            let (u, w, rho, pres, irho) = (n(2), n(3), n(4), n(5), n(6));
-            let sg = gradient_columns(&c);
-            let sg32 = [narrow(&sg[0]), narrow(&sg[1]), narrow(&sg[2])];
-            let f32s = Fields32 {
-                x: &c[0],
-                z: &c[1],
-                u: &u,
-                w: &w,
-                rho: &rho,
-                irho: &irho,
-                pres: &pres,
-                s: [&sg32[0], &sg32[1], &sg32[2]],
-            };
-            let f = Fields {
-                x: &c[0],
-                z: &c[1],
-                u: &c[2],
-                w: &c[3],
-                rho: &c[4],
-                pres: &c[5],
-                irho: &c[6],
-            };
-            let cs = Consts {
-                recon: true,
-                ..consts(k, true, true)
-            };
-            let ranges = COLS.map(|(_, rf)| rf);
-            for a in [0usize, 5, 17, 150] {
-                let mut acc = FluidAcc::new(&f, &cs, a, [1.0, 0.0, 1.0], (0.0, 0.0));
-                acc.sa = [0.7, -0.2, 0.4];
-                let (pos, vel) = ((c[0][a], c[1][a]), (c[2][a], c[3][a]));
-                let separate = velocity_sums::<P8>(&f32s, &k, cs.m, pos, vel, &ranges);
-                let (o, g) = fluid_gradients::<P8>(&f32s, &cs, &acc, &w, &u, &COLS);
-                let (ob, gb) = fluid_gradients_best(&f32s, &cs, &acc, &w, &u, &COLS);
-                let plain = fluid::<P8>(&f32s, &cs, &acc, &w, &u, &COLS);
-                assert_eq!(bits(&o), bits(&plain), "seed {seed} a {a}");
-                assert_eq!(bits(&ob), bits(&plain), "seed {seed} a {a}");
-                assert_eq!(
-                    g.map(f64::to_bits),
-                    separate.map(f64::to_bits),
-                    "seed {seed} a {a}"
-                );
-                assert_eq!(
-                    gb.map(f64::to_bits),
-                    separate.map(f64::to_bits),
-                    "seed {seed} a {a}"
-                );
-                assert!(separate.iter().any(|v| *v != 0.0));
-            }
-        }
-    }
-
     #[test]
     fn avx2_lanes_equal_the_portable_lanes_bit_for_bit() {
         #[cfg(target_arch = "x86_64")]

@@ -28,14 +28,6 @@
 //! wall's velocity, its own or its free-slip mirror of the fluid's, has no gradient of its own).
 //! This pair form is meadow's; the two papers reconstruct each velocity component in their
 //! Riemann-type dissipation.
-//!
-//! **When `S` is made** ([`crate::sph::integrator`]): at the second force evaluation of each
-//! step (state n+½), in the same pass over the neighbours as the forces with `f32` pair terms
-//! (`crate::sph::single::fluid_gradients`), and read by both evaluations of the next step; the
-//! first step makes its own at state 0. So the term sees gradients half a step to a step old —
-//! a lag of 10⁻⁴ of a wave period, which spares the extra pass over the neighbours (the
-//! option's cost per particle-step 1.20× the plain form's in instructions, against 1.30× with a
-//! pass of its own; `docs/studies/artificial_viscosity/`). A checkpoint keeps them.
 use crate::sph::lanes::Real;
 
 /// `−m Π_ab`, which times `F r_ab` is the pair's viscous acceleration of `a`; zero for
