@@ -357,7 +357,8 @@ source = "closed form"
 /// a record that is the paddle's first-order target at every gauge (Anderson & Smith row 8's
 /// sea: a 35 s window of a 178 s realisation, whose plain Hm0 at 8 m is 14 % under Hs) gives Hs
 /// exactly, and a
-/// record of 0.9 times it 0.9 Hs; on a regular run it is an error that names the kind.
+/// record of 0.9 times it 0.9 Hs; on a regular run, or at a gauge past a slope (the target does
+/// not shoal), it is an error that says why.
 #[test]
 fn hm0_realised_is_hs_for_the_target_itself() {
     let tmp = tempfile::tempdir().unwrap();
@@ -469,6 +470,26 @@ source = "none"
         msg.contains("hm0_realised") && msg.contains("regular"),
         "{msg}"
     );
+    // nor at a gauge past a slope (the target does not shoal); a slope beyond it is no matter
+    for (bed, refused) in [
+        ("[[0.0, 0.0], [5.0, 0.0], [7.0, 0.1]]", true),
+        ("[[0.0, 0.0], [9.0, 0.0], [12.0, 0.2]]", false),
+    ] {
+        let dir = tmp.path().join(format!("slope_{refused}"));
+        let sloped = case.replace(
+            "depth = 0.4572\n",
+            &format!("depth = 0.4572\nbed = {bed}\n"),
+        );
+        assert_ne!(sloped, case);
+        write_case(&dir, &sloped, checks);
+        let r = validate::run_case_dir(&dir, &opts(tmp.path(), Tier::Quick, &runner)).unwrap();
+        let msg = format!("{:?}", r.checks[1]);
+        assert_eq!(msg.contains("not flat"), refused, "{bed}: {msg}");
+        assert!(
+            r.checks[0].pass,
+            "{bed}: gauge a at 2 m lies before the slope"
+        );
+    }
 }
 
 /// The crosses of the heights figure are the references of every height check, also of a check

@@ -135,7 +135,8 @@ impl Ctx<'_> {
 
     /// [`Quantity::Hm0Realised`] at `gauge`: its Hm0 times `Hs / Hm0_target`, the target's the
     /// same Welch estimate (window, segments, band) of the paddle's first-order target elevation
-    /// η₁ at the gauge's x over the record's own sample times (irregular runs only).
+    /// η₁ at the gauge's x over the record's own sample times (irregular runs over a bed flat
+    /// from the paddle to the gauge only: the target does not shoal).
     pub fn hm0_realised(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
         let Waves::Irregular(_) = &r.case.wavemaker.waves else {
             return Err(format!(
@@ -147,12 +148,28 @@ impl Ctx<'_> {
             .wavemaker
             .hs()
             .ok_or_else(|| "hm0_realised: the wavemaker has no hs".to_string())?;
+        // The target is linear theory over the paddle's depth: no shoaling on the way.
+        let x = r.gauge_x(gauge)?;
+        let flume = &r.case.flume;
+        if flume
+            .bed
+            .iter()
+            .map(|b| b.1)
+            .chain([flume.bed_z(x)])
+            .zip(flume.bed.iter().map(|b| b.0).chain([x]))
+            .any(|(z, bx)| bx <= x && z.abs() > 1e-9)
+        {
+            return Err(format!(
+                "hm0_realised at `{gauge}` (x = {x} m): the bed is not flat from the paddle to the \
+                 gauge (the target is linear theory over the paddle's depth; flat beds only)"
+            ));
+        }
         let (t0, t1) = self.window(r);
         let (_, fs) = r.record.window(gauge, t0, t1)?;
         let times = r.record.times(t0, t1);
         let c = r.case.wavemaker.components(r.case.flume.depth);
         let eta1 = crate::wavemaker::synth::Signal::new(
-            &crate::wavemaker::first_order::elevation_lines(&c, r.gauge_x(gauge)?),
+            &crate::wavemaker::first_order::elevation_lines(&c, x),
         );
         let target: Vec<f64> = times.iter().map(|&t| eta1.value(t)).collect();
         let (lo, hi) = self.band(r);
