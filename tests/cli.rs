@@ -441,3 +441,31 @@ fn dambreak_summary_records_each_runs_numerics() {
         "the replay changed the run records"
     );
 }
+
+/// `meadow validate --case X` against a `--root` that holds no case folder says so and names
+/// the root (not an empty list of allowed cases); an unknown case in a real root lists them.
+#[test]
+fn validate_case_in_an_empty_root_names_the_root() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = meadow()
+        .args(["validate", "--case", "regular_generation", "--root"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("holds no case folder") && err.contains(&*tmp.path().to_string_lossy()),
+        "{err}"
+    );
+    let out = meadow()
+        .args(["validate", "--case", "no_such_case"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no such case") && err.contains("regular_generation"),
+        "{err}"
+    );
+}

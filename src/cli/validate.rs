@@ -194,6 +194,13 @@ fn selected_cases(
             Some((n, r)) => (n.to_string(), Some(r)),
             None => (c.clone(), None),
         };
+        if names.is_empty() {
+            anyhow::bail!(
+                "option --case = {c}: --root {} holds no case folder (a folder with a \
+                 checks.toml); a relative --root is taken from the working directory",
+                args.root.display()
+            );
+        }
         if !names.contains(&name) {
             anyhow::bail!(
                 "option --case = {c}: no such case (allowed: {}, each optionally NAME:ROW,ROW)",
