@@ -1084,7 +1084,7 @@ impl Pair for Ghost<'_> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
@@ -1117,6 +1117,16 @@ mod tests {
 
     fn columns(p: &[[f64; 7]]) -> [Vec<f64>; 7] {
         std::array::from_fn(|k| p.iter().map(|v| v[k]).collect())
+    }
+
+    /// Velocity-gradient columns (xx, xz, zz) for a patch's columns `c` (any values, both
+    /// signs: the pair terms' tests only need them to differ from particle to particle).
+    pub(crate) fn gradient_columns(c: &[Vec<f64>; 7]) -> [Vec<f64>; 3] {
+        [
+            c[2].iter().map(|u| 4.0 * u).collect(),
+            c[3].iter().map(|w| -3.0 * w).collect(),
+            c[2].iter().zip(&c[3]).map(|(u, w)| u - 2.0 * w).collect(),
+        ]
     }
 
     /// The bits of every fluid sum.
@@ -1222,11 +1232,7 @@ mod tests {
                     m: 0.4,
                 };
                 // Velocity-gradient columns of the neighbours (any values, both signs).
-                let sg: [Vec<f64>; 3] = [
-                    c[2].iter().map(|u| 4.0 * u).collect(),
-                    c[3].iter().map(|w| -3.0 * w).collect(),
-                    c[2].iter().zip(&c[3]).map(|(u, w)| u - 2.0 * w).collect(),
-                ];
+                let sg = gradient_columns(&c);
                 for (shift, surf, recon) in [
                     (false, false, false),
                     (true, true, false),

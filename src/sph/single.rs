@@ -659,6 +659,7 @@ best_lanes!(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sph::gather::tests::gradient_columns;
     use crate::sph::gather::Fields;
     use crate::sph::gather::{gather_columns, FluidFluid, FluidWall, Ghost, GhostAcc};
     use rand::{Rng, SeedableRng};
@@ -685,14 +686,6 @@ mod tests {
     }
 
     /// Velocity-gradient columns (xx, xz, zz) for a patch: any values of both signs.
-    fn gradient_columns(c: &[Vec<f64>; 7]) -> [Vec<f64>; 3] {
-        [
-            c[2].iter().map(|u| 4.0 * u).collect(),
-            c[3].iter().map(|w| -3.0 * w).collect(),
-            c[2].iter().zip(&c[3]).map(|(u, w)| u - 2.0 * w).collect(),
-        ]
-    }
-
     fn narrow(v: &[f64]) -> Vec<f32> {
         v.iter().map(|&x| x as f32).collect()
     }

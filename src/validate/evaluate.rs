@@ -151,14 +151,8 @@ impl Ctx<'_> {
         // The target is linear theory over the paddle's depth: no shoaling on the way.
         let x = r.gauge_x(gauge)?;
         let flume = &r.case.flume;
-        if flume
-            .bed
-            .iter()
-            .map(|b| b.1)
-            .chain([flume.bed_z(x)])
-            .zip(flume.bed.iter().map(|b| b.0).chain([x]))
-            .any(|(z, bx)| bx <= x && z.abs() > 1e-9)
-        {
+        let raised = |z: f64| z.abs() > 1e-9;
+        if raised(flume.bed_z(x)) || flume.bed.iter().any(|b| b.0 <= x && raised(b.1)) {
             return Err(format!(
                 "hm0_realised at `{gauge}` (x = {x} m): the bed is not flat from the paddle to the \
                  gauge (the target is linear theory over the paddle's depth; flat beds only)"
