@@ -685,7 +685,7 @@ mod tests {
         std::array::from_fn(|k| rows.iter().map(|v| v[k]).collect())
     }
 
-    /// Velocity-gradient columns (xx, xz, zz) for a patch: any values of both signs.
+    /// A column in `f32`, as the f32 pair arithmetic reads it.
     fn narrow(v: &[f64]) -> Vec<f32> {
         v.iter().map(|&x| x as f32).collect()
     }
