@@ -125,8 +125,11 @@ pub struct SpectraFigure<'a> {
     pub title: &'a str,
     /// One spectrum per gauge (x = f \[Hz\], y = S [m²/Hz]).
     pub curves: &'a [Curve],
-    /// The target density, if any.
+    /// The target density, if any (drawn thin and grey).
     pub target: Option<&'a Curve>,
+    /// The target's estimate over the same window and segments as the curves, if any (drawn
+    /// thick and black: what the curves are to be compared with).
+    pub target_window: Option<&'a Curve>,
     /// The band of the spectral checks \[Hz\].
     pub band: (f64, f64),
     /// Upper end of the frequency axis \[Hz\].
@@ -141,10 +144,19 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
     if f.curves.is_empty() {
         return Ok(());
     }
+    // The axis fits the estimates; the long-record density, whose peak the window's segments
+    // smooth away, only when there is no target estimate to compare with (else its peak may run
+    // off the top).
+    let density = if f.target_window.is_some() {
+        None
+    } else {
+        f.target
+    };
     let smax = f
         .curves
         .iter()
-        .chain(f.target)
+        .chain(density)
+        .chain(f.target_window)
         .flat_map(|c| c.x.iter().zip(&c.y))
         .filter(|(x, _)| **x <= f.f_max)
         .map(|(_, s)| *s)
@@ -178,7 +190,31 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
         .label(c.label.clone())
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], col));
     }
+    let grey = RGBColor(120, 120, 120);
     if let Some(t) = f.target {
+        // Cut where it runs above the axis (not drawn along the top edge, which would read as
+        // a flat peak), and say so in the legend.
+        let pts: Vec<(f64, f64)> =
+            t.x.iter()
+                .zip(&t.y)
+                .filter(|(x, _)| **x <= f.f_max)
+                .map(|(a, b)| (*a, *b))
+                .collect();
+        let peak = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+        let label = if peak > smax {
+            format!("{} (peak {peak:.2e} m²/Hz, above the axis)", t.label)
+        } else {
+            t.label.clone()
+        };
+        for (k, piece) in below(&pts, smax).into_iter().enumerate() {
+            let s = ch.draw_series(DashedLineSeries::new(piece, 6, 4, grey.stroke_width(1)))?;
+            if k == 0 {
+                s.label(label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], grey));
+            }
+        }
+    }
+    if let Some(t) = f.target_window {
         ch.draw_series(LineSeries::new(
             t.x.iter().zip(&t.y).map(|(a, b)| (*a, *b)),
             BLACK.stroke_width(2),
@@ -187,20 +223,28 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], BLACK.stroke_width(2)));
     }
     legend(&mut ch)?;
-    // The same curves on a log axis; values below its floor are drawn on the floor.
-    let lo = smax * 1e-4;
+    // The same curves on a log axis, its top fitting the density too (a log axis has room for
+    // its peak); values below its floor are drawn on the floor.
+    let ltop = f
+        .target
+        .iter()
+        .flat_map(|c| c.x.iter().zip(&c.y))
+        .filter(|(x, _)| **x <= f.f_max)
+        .map(|(_, s)| *s * 1.1)
+        .fold(smax, f64::max);
+    let lo = ltop * 1e-4;
     let mut lg = ChartBuilder::on(&lower)
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0..f.f_max, (lo..smax).log_scale())?;
+        .build_cartesian_2d(0.0..f.f_max, (lo..ltop).log_scale())?;
     lg.configure_mesh()
         .x_desc("f [Hz]")
         .y_desc("S [m²/Hz] (log)")
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()?;
     lg.draw_series(std::iter::once(Rectangle::new(
-        [(b0, lo), (b1, smax)],
+        [(b0, lo), (b1, ltop)],
         RGBColor(200, 200, 200).mix(0.25).filled(),
     )))?;
     let floor = |c: &Curve| -> Vec<(f64, f64)> {
@@ -214,10 +258,40 @@ pub fn spectra(path: &Path, f: &SpectraFigure) -> Result<(), DynErr> {
         lg.draw_series(LineSeries::new(floor(c), series_colour(i, n)))?;
     }
     if let Some(t) = f.target {
+        lg.draw_series(DashedLineSeries::new(floor(t), 6, 4, grey.stroke_width(1)))?;
+    }
+    if let Some(t) = f.target_window {
         lg.draw_series(LineSeries::new(floor(t), BLACK.stroke_width(2)))?;
     }
     root.present()?;
     Ok(())
+}
+
+/// The pieces of the polyline `pts` at or below `top`, each ending (or starting) where the line
+/// crosses `top` (linear interpolation between the points on either side).
+fn below(pts: &[(f64, f64)], top: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for (i, &(x, y)) in pts.iter().enumerate() {
+        if i > 0 {
+            let (x0, y0) = pts[i - 1];
+            if (y0 <= top) != (y <= top) {
+                let xc = x0 + (top - y0) / (y - y0) * (x - x0);
+                cur.push((xc, top));
+                if y > top {
+                    out.push(std::mem::take(&mut cur));
+                }
+            }
+        }
+        if y <= top {
+            cur.push((x, y));
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out.retain(|p| p.len() > 1);
+    out
 }
 
 /// An interval `(lower, upper)`, `None` where unbounded.
@@ -717,5 +791,23 @@ mod tests {
             name(q(&[(9.5, 0.7)], 3)),
             name(SeriesLabelPosition::UpperRight)
         );
+    }
+
+    /// A line cut at the top: the pieces below it, each ending on the crossing (found by
+    /// linear interpolation: the segment (0, 0)–(1, 2) crosses 1 at x = 0.5); a line wholly
+    /// below is one piece, one wholly above none.
+    #[test]
+    fn line_cut_at_the_top() {
+        let pts = [(0.0, 0.0), (1.0, 2.0), (2.0, 2.0), (3.0, 0.0), (4.0, 0.5)];
+        let p = below(&pts, 1.0);
+        assert_eq!(
+            p,
+            vec![
+                vec![(0.0, 0.0), (0.5, 1.0)],
+                vec![(2.5, 1.0), (3.0, 0.0), (4.0, 0.5)]
+            ]
+        );
+        assert_eq!(below(&pts, 3.0), vec![pts.to_vec()]);
+        assert!(below(&[(0.0, 2.0), (1.0, 3.0)], 1.0).is_empty());
     }
 }

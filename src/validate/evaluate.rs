@@ -135,45 +135,58 @@ impl Ctx<'_> {
 
     /// [`Quantity::Hm0Realised`] at `gauge`: its Hm0 times `Hs / Hm0_target`, the target's the
     /// same Welch estimate (window, segments, band) of the paddle's first-order target elevation
-    /// η₁ at the gauge's x over the record's own sample times (irregular runs over a bed flat
-    /// from the paddle to the gauge only: the target does not shoal).
+    /// η₁ at the gauge's x over the record's own sample times ([`Self::target_spectrum`]).
     pub fn hm0_realised(&self, r: &RunResult, gauge: &str) -> Result<f64, String> {
-        let Waves::Irregular(_) = &r.case.wavemaker.waves else {
-            return Err(format!(
-                "hm0_realised at `{gauge}`: the run's waves are regular (irregular only)"
-            ));
-        };
+        let target = self
+            .target_spectrum(r, gauge)
+            .map_err(|e| format!("hm0_realised {e}"))?;
         let hs = r
             .case
             .wavemaker
             .hs()
-            .ok_or_else(|| "hm0_realised: the wavemaker has no hs".to_string())?;
-        // The target is linear theory over the paddle's depth: no shoaling on the way.
-        let x = r.gauge_x(gauge)?;
-        let flume = &r.case.flume;
-        let raised = |z: f64| z.abs() > 1e-9;
-        if raised(flume.bed_z(x)) || flume.bed.iter().any(|b| b.0 <= x && raised(b.1)) {
-            return Err(format!(
-                "hm0_realised at `{gauge}` (x = {x} m): the bed is not flat from the paddle to the \
-                 gauge (the target is linear theory over the paddle's depth; flat beds only)"
-            ));
-        }
-        let (t0, t1) = self.window(r);
-        let (_, fs) = r.record.window(gauge, t0, t1)?;
-        let times = r.record.times(t0, t1);
-        let c = r.case.wavemaker.components(r.case.flume.depth);
-        let eta1 = crate::wavemaker::synth::Signal::new(
-            &crate::wavemaker::first_order::elevation_lines(&c, x),
-        );
-        let target: Vec<f64> = times.iter().map(|&t| eta1.value(t)).collect();
+            .ok_or_else(|| format!("hm0_realised at `{gauge}`: the wavemaker has no hs"))?;
         let (lo, hi) = self.band(r);
-        let ht = stats(&self.spectrum_of(r, &target, fs)?, Some(lo), Some(hi))?.hm0;
+        let ht = stats(&target, Some(lo), Some(hi))?.hm0;
         if !ht.is_finite() || ht <= 0.0 {
             return Err(format!(
                 "hm0_realised at `{gauge}`: the target's Hm0 over the window is {ht}"
             ));
         }
         Ok(self.hm0(r, gauge)? * hs / ht)
+    }
+
+    /// The Welch estimate, over the analysis window and with the checks' segments, of the
+    /// paddle's first-order target elevation η₁ (linear transfer of the wavemaker's discrete
+    /// components to the x of `gauge`, Dean & Dalrymple 1991 §6) sampled at the record's own
+    /// times: the reference [`Self::hm0_realised`] divides by, and what `spectra.png` draws
+    /// beside the gauges' estimates. Irregular runs over a bed flat from the paddle to the gauge
+    /// only (the target is linear theory over the paddle's depth: it does not shoal). Errors
+    /// begin with `at \`gauge\``.
+    pub fn target_spectrum(&self, r: &RunResult, gauge: &str) -> Result<Spectrum, String> {
+        let Waves::Irregular(_) = &r.case.wavemaker.waves else {
+            return Err(format!(
+                "at `{gauge}`: the run's waves are regular (irregular only)"
+            ));
+        };
+        let at = |e: String| format!("at `{gauge}`: {e}");
+        let x = r.gauge_x(gauge).map_err(at)?;
+        let flume = &r.case.flume;
+        let raised = |z: f64| z.abs() > 1e-9;
+        if raised(flume.bed_z(x)) || flume.bed.iter().any(|b| b.0 <= x && raised(b.1)) {
+            return Err(format!(
+                "at `{gauge}` (x = {x} m): the bed is not flat from the paddle to the gauge (the \
+                 target is linear theory over the paddle's depth; flat beds only)"
+            ));
+        }
+        let (t0, t1) = self.window(r);
+        let (_, fs) = r.record.window(gauge, t0, t1).map_err(at)?;
+        let times = r.record.times(t0, t1);
+        let c = r.case.wavemaker.components(r.case.flume.depth);
+        let eta1 = crate::wavemaker::synth::Signal::new(
+            &crate::wavemaker::first_order::elevation_lines(&c, x),
+        );
+        let target: Vec<f64> = times.iter().map(|&t| eta1.value(t)).collect();
+        self.spectrum_of(r, &target, fs).map_err(at)
     }
 
     /// Spectral Hrms = √(8 m0) = Hm0/√2 of `gauge` over the analysis window and band

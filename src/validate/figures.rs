@@ -1,12 +1,14 @@
 //! The figures of a case, computed with the functions its checks use ([`Ctx`]) so that each
 //! shows what was judged: per run `timeseries.png` (the analysis window shaded) and
 //! `spectra.png` (the Welch spectra of the checks' window and segments, the band of the spectral
-//! checks shaded, the wavemaker's target density); per case `heights_along_flume.png` in the
-//! height measure most of its checks read at gauges (first harmonic, Hm0 over the band, Hrms or
-//! H1/3 over the window, or the second harmonic's amplitude a₂; `heights_along_flume_<measure>.png`
-//! for each further one; Hrms when no check reads a height), one panel per series row, with the reference of every check at one
-//! gauge and the interval its tolerance allows; and `decay_<run>.png` for every `decay_beta`
-//! check (the fitted points, the fit and the closed-form reference).
+//! checks shaded, the wavemaker's long-record target density and, for irregular waves over a
+//! flat bed, the same Welch estimate of the paddle's first-order target elevation that
+//! `hm0_realised` divides by); per case `heights_along_flume.png` in the height measure most of
+//! its checks read at gauges (first harmonic, Hm0 over the band, Hrms or H1/3 over the window, or
+//! the second harmonic's amplitude a₂; `heights_along_flume_<measure>.png` for each further one;
+//! Hrms when no check reads a height), one panel per series row, with the reference of every
+//! check at one gauge and the interval its tolerance allows; and `decay_<run>.png` for every
+//! `decay_beta` check (the fitted points, the fit and the closed-form reference).
 //! `predicted_vs_reference.png` is drawn with the summary ([`super::report`]).
 
 use super::assemble::Vars;
@@ -109,10 +111,22 @@ fn spectra(ctx: &Ctx, name: &str, r: &RunResult, gauges: &[&str]) -> Result<(), 
         .wavemaker
         .target_density(r.case.flume.depth, &f)
         .map(|s| Curve {
-            label: "target (wavemaker spectrum of the discrete set)".into(),
+            label: "target density of the discrete set (long record)".into(),
             x: f,
             y: s,
         });
+    // The checks compare a gauge's estimate with the target's same estimate (`hm0_realised`),
+    // not with the long-record density, whose peak the window's few segments cannot resolve:
+    // draw that estimate at the first gauge it exists for (irregular waves, flat bed up to it).
+    let target_window = gauges.iter().find_map(|g| {
+        let s = ctx.target_spectrum(r, g).ok()?;
+        let x = r.gauge_x(g).ok()?;
+        Some(Curve {
+            label: format!("target η₁ at {g} (x = {x:.2} m), same window and segments"),
+            x: s.f,
+            y: s.s,
+        })
+    });
     let (t0, t1) = ctx.window(r);
     let band = ctx.band(r);
     let title = format!(
@@ -126,6 +140,7 @@ fn spectra(ctx: &Ctx, name: &str, r: &RunResult, gauges: &[&str]) -> Result<(), 
             title: &title,
             curves: &curves,
             target: target.as_ref(),
+            target_window: target_window.as_ref(),
             band,
             f_max,
         },
