@@ -1421,8 +1421,11 @@ fn study_cases_validate() {
             let f = f.unwrap().path();
             if f.extension().is_some_and(|e| e == "toml") {
                 let text = std::fs::read_to_string(&f).unwrap();
-                let c = CaseFile::from_toml(&text)
-                    .unwrap_or_else(|e| panic!("{}: {e}", f.display()))
+                let mut file =
+                    CaseFile::from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+                // A table spectrum's path is relative to the case file, as `meadow run` reads it.
+                file.base_dir = Some(study.clone());
+                let c = file
                     .validate("study")
                     .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
                 let dp = c.particles.dp;
