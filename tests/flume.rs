@@ -1420,14 +1420,8 @@ fn study_cases_validate() {
         for f in std::fs::read_dir(&study).unwrap() {
             let f = f.unwrap().path();
             if f.extension().is_some_and(|e| e == "toml") {
-                let text = std::fs::read_to_string(&f).unwrap();
-                let mut file =
-                    CaseFile::from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-                // A table spectrum's path is relative to the case file, as `meadow run` reads it.
-                file.base_dir = Some(study.clone());
-                let c = file
-                    .validate("study")
-                    .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+                // Loaded as `meadow run` loads it (a table spectrum relative to the case file).
+                let c = meadow::case::load(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
                 let dp = c.particles.dp;
                 for g in c.gauges.iter().filter(|g| g.name.starts_with('u')) {
                     // name u<x>_<multiple of dp, 'p' for the point>
