@@ -432,10 +432,10 @@ pub enum PairPrecision {
 ///   at h/dp 12 loses 0.22 %/m after 20 s against 0.37, and the quarter-height sea of
 ///   Anderson & Smith's row 1 0.50 %/m of Hm0 over 10 m against 0.68, what the default loses at
 ///   h/dp 16 (`docs/studies/irregular_convergence/`); `validation/generation_jonswap`'s Hm0
-///   −5.1 → −4.0 % (its README). It is not the default yet: seven full-tier cases run with it
+///   −5.1 → −4.0 % (its README). It is not the default yet: eight full-tier cases run with it
 ///   since 2026-12-25 (in their `[tier.full]` sets; `docs/validation.md`, *Reconstructed
-///   viscosity on the full tier*: 160 → 166 of 223 checks), and Anderson & Smith and
-///   Løvås & Tørum are still to be re-made with it (issue 14 item 8).
+///   viscosity on the full tier*: 160 → 167 of 223 checks), and Anderson & Smith is still to
+///   be re-made with it (issue 14 item 8).
 /// - **Particle shifting off** (`shifting = 0`; [`crate::sph::terms::shifting`]). With A = 2 and
 ///   the surface band left unshifted it removes the T = 2 s wave's loss along the flume over
 ///   8–16 s (0.45 → 0.06 %/m at h/dp 12) but lowers the generated wave by 0.8 % and does not
